@@ -14,6 +14,7 @@ from scipy.integrate import solve_ivp
 
 import semiactive as sa
 from gamt_sweep import bench as bench_gamt_sweep
+from laws import bench_contract, bench_laws
 
 DT = 1e-3
 DURATION = 10.0
@@ -104,8 +105,20 @@ def bench_hydraulic_batch():
     }
 
 
+def _cpu_name():
+    try:
+        for line in pathlib.Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
 def main():
-    results = [bench_seed_batch(), bench_hydraulic_batch(), bench_gamt_sweep()]
+    results = [bench_contract(), bench_laws(), bench_seed_batch(), bench_hydraulic_batch(),
+               bench_gamt_sweep()]
+    print(f"CPU: {_cpu_name()}")
     for r in results:
         print(r["name"])
         for key, value in r.items():
@@ -113,7 +126,7 @@ def main():
                 print(f"  {key:38s} {value:,.4g}")
     out = pathlib.Path("results")
     out.mkdir(exist_ok=True)
-    meta = {"machine": platform.processor() or platform.machine(), "python":
+    meta = {"machine": _cpu_name(), "python":
             platform.python_version(), "semiactive": sa.__version__}
     (out / "bench.json").write_text(json.dumps({"meta": meta, "results": results}, indent=2))
 

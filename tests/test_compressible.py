@@ -55,8 +55,9 @@ def test_bad_chamber_values_are_rejected_naming_the_field(field, value):
 # ---------------------------------------------------------------- physics
 
 
-@pytest.mark.parametrize("controller", [sa.control.Passive(), sa.control.SignSwitching()],
-                         ids=["Passive", "SignSwitching"])
+@pytest.mark.parametrize("controller", [sa.control.Passive(), sa.control.SignSwitching(),
+                                        sa.control.Skyhook()],
+                         ids=["Passive", "SignSwitching", "Skyhook"])
 def test_compressible_model_converges_to_the_quasi_static_damper(car, controller):
     """RMS and peak body acceleration on the seed chirp tend to the quasi-static reference
     run as the bulk modulus grows, first order in 1 / beta."""
@@ -98,8 +99,8 @@ def test_force_tends_to_the_quasi_static_force_sample_by_sample(car):
 def test_at_rest_the_chambers_stay_at_precharge_and_give_no_force(car):
     damper = linear_hydraulic(precharge_pressure=30e5)
     time = np.arange(1001) * DT
-    run = compressible.run_case(car, damper, sa.control.SignSwitching(),
-                                sa.roads.Step(height=0.0), time, np.zeros(4))
+    run = compressible.run_single(car, damper, sa.control.SignSwitching(),
+                                sa.roads.Step(height=0.0), time)
     np.testing.assert_array_equal(run.pressures, 30e5)
     result = sa.simulate(car, damper, sa.control.Passive(), sa.roads.Step(height=0.0),
                          duration=1.0, dt=DT)
@@ -113,8 +114,8 @@ def test_oil_mass_is_conserved_and_the_pressures_return_to_precharge(car, air_fr
     chambers = ChamberModel(air_fraction=air_fraction)
     damper = sa.dampers.Hydraulic(critical_flow_number=1e6, chambers=chambers)
     time = np.arange(3001) * DT
-    run = compressible.run_case(car, damper, sa.control.Passive(), sa.roads.Step(height=0.02),
-                                time, np.zeros(4))
+    run = compressible.run_single(car, damper, sa.control.Passive(), sa.roads.Step(height=0.02),
+                                time)
     deflection = run.signals[SIGNAL_INDEX["suspension_deflection"]]
     volumes = (chambers.chamber_volume - damper.active_area * deflection,
                chambers.chamber_volume + damper.active_area * deflection)
@@ -168,14 +169,13 @@ def test_entrained_air_keeps_the_pressure_physical_but_still_flags_the_risk(car)
     road = sa.roads.Step(height=0.02)
     time = np.arange(1501) * DT
     damper = linear_hydraulic(precharge_pressure=2e5, air_fraction=1e-4)
-    run = compressible.run_case(car, damper, sa.control.Passive(), road, time, np.zeros(4))
+    run = compressible.run_single(car, damper, sa.control.Passive(), road, time)
     assert 0.0 < run.lowest_pressure < 1e4  # the air expands: the pressure stays above vacuum
     assert len(run.messages) == 1 and "cavitation risk" in run.messages[0]
     assert "non-physical" not in run.messages[0]
     needed = _suggested_precharge(run.messages[0])
     damper = linear_hydraulic(precharge_pressure=needed, air_fraction=1e-4)
-    assert compressible.run_case(car, damper, sa.control.Passive(), road, time,
-                                 np.zeros(4)).messages == []
+    assert compressible.run_single(car, damper, sa.control.Passive(), road, time).messages == []
 
 
 def test_running_past_the_end_of_the_stroke_is_an_error_naming_the_chamber_volume(car):
@@ -209,15 +209,6 @@ def test_lagged_valve_opening_moves_continuously(car):
     assert 0.0 < np.min(opening) < 0.5 < np.max(opening) <= 1.0
     # first-order lag: it never moves faster than 1 / time_constant
     assert np.max(np.abs(np.diff(opening))) / DT < 1.0 / damper.time_constant
-
-
-def test_an_unsupported_law_is_refused(car):
-    class Fancy(sa.control.Controller):
-        kind = 99
-
-    with pytest.raises(sa.IncompatibleComponentsError, match="Passive and SignSwitching"):
-        compressible.run_case(car, linear_hydraulic(), Fancy(), sa.roads.Step(height=0.02),
-                              np.arange(11) * DT, np.zeros(4))
 
 
 def test_a_sampled_controller_holds_its_demand_between_samples(car):

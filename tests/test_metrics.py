@@ -278,9 +278,10 @@ def test_rms_peak_and_jerk():
     np.testing.assert_allclose(metrics.peak(x), [4.0, 1.0])
     sample_rate = 50.0
     time = np.arange(100) / sample_rate
-    jerk = metrics.jerk(3.0 * time**2 - time, sample_rate)  # exact for a quadratic
-    np.testing.assert_allclose(jerk, 6.0 * time - 1.0, atol=1e-10)
-    assert jerk.shape == time.shape
+    jerk = metrics.jerk(3.0 * time**2 - time, sample_rate)  # backward difference of a quadratic
+    dt = 1.0 / sample_rate
+    np.testing.assert_allclose(jerk[1:], 6.0 * time[1:] - 3.0 * dt - 1.0, atol=1e-8)
+    assert jerk[0] == 0.0 and jerk.shape == time.shape
 
 
 # --- bad input ----------------------------------------------------------------------------------

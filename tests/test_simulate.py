@@ -266,7 +266,7 @@ def test_a_law_the_engine_does_not_know_is_refused(car, two_state):
     class Unknown(sa.control.Controller):
         kind: ClassVar[int] = 99
 
-    with pytest.raises(sa.IncompatibleComponentsError, match="no rule for the Unknown law"):
+    with pytest.raises(sa.IncompatibleComponentsError, match="Unknown law defines no compiled rule"):
         sa.simulate(car, two_state, Unknown(), sa.roads.Chirp())
 
 

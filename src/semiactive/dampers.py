@@ -1,8 +1,22 @@
-"""Dampers: turn the controller's damping demand into a damping coefficient or force.
+"""Dampers: turn the controller's damping demand into a force.
 
 The damping demand u is dimensionless, 0 = softest setting, 1 = firmest. A damper knows nothing
-of control laws. Force on the body is F = -c (body velocity - wheel velocity), so it always
-opposes the suspension velocity (a semi-active damper only dissipates).
+of control laws. Its contract, written once per class and called by every solver:
+
+- ``target_law(u, q)``: the actuator state the demand asks for (a coefficient [N s/m], a bypass
+  opening [-], a force [N]); the damper owns the demand-to-level mapping;
+- actuator dynamics: a first-order lag ``time_constant`` tau of the state behind its target,
+  tau da/dt = target - a (0: the state jumps to its target);
+- ``force_law(v, a, q, table)``: the force on the body [N] at suspension velocity v [m/s] and
+  actuator state a; ``reference_force_law`` is the same law without the engine's table
+  approximation (the reference solver's); ``coefficient_law(v, a, q, table)`` the realised
+  coefficient [N s/m];
+- ``vector()``: the flat parameter vector q of one damper (scalar fields), ``lookup_table()``
+  its 2-D table (a placeholder when it has none), ``levels()`` what it realises at demand 0
+  and 1 in the unit a law commands (``control.measurements``).
+
+These are plain numba functions; the engine compiles one kernel per (law, damper) pair
+(``engine.build``). A semi-active damper resists the motion, F v <= 0: it only dissipates.
 """
 
 from __future__ import annotations
@@ -11,6 +25,7 @@ import dataclasses
 from dataclasses import dataclass
 from typing import ClassVar
 
+import numba
 import numpy as np
 
 from . import hydraulics
@@ -18,22 +33,89 @@ from .chambers import ChamberModel
 from ._validation import check_choice, check_number
 from .exceptions import ParameterError
 
+_NO_TABLE = np.zeros((2, 2))
+
+
+@numba.njit(inline="always")
+def _viscous_force(velocity, actuator, q, table):
+    return -actuator * velocity
+
+
+@numba.njit(inline="always")
+def _viscous_coefficient(velocity, actuator, q, table):
+    return actuator
+
+
+@numba.njit(inline="always")
+def _always_in_range(velocity, q):
+    return False
+
 
 @dataclass(frozen=True)
 class Damper:
-    """Base class of dampers; ``batch_fields`` name the numeric fields that may be arrays."""
+    """Base class of dampers; ``batch_fields`` name the numeric fields that may be arrays.
+
+    Subclasses set the compiled ``target_law``, ``force_law``, ``coefficient_law`` (and, where
+    it differs, ``reference_force_law`` and ``out_of_range_law``) and implement ``vector`` and
+    ``levels``.
+    """
 
     batch_fields: ClassVar[tuple[str, ...]] = ()
     controllable: ClassVar[bool] = False
+    active: ClassVar[bool] = False
+    linear_in_velocity: ClassVar[bool] = True
+    two_levels: ClassVar[bool] = False
+    target_law: ClassVar = None
+    force_law: ClassVar = staticmethod(_viscous_force)
+    reference_force_law: ClassVar = None
+    coefficient_law: ClassVar = staticmethod(_viscous_coefficient)
+    out_of_range_law: ClassVar = staticmethod(_always_in_range)
 
     def coefficient_range(self):
-        """Softest and firmest damping coefficients (c_min, c_max) [N s/m]."""
+        """Softest and firmest damping coefficients (c_min, c_max) [N s/m], used to check the
+        step against the fastest mode of the car."""
         raise NotImplementedError
 
-    def actuator_levels(self):
-        """Values of the actuator state at demand 0 (soft) and demand 1 (firm): the
-        coefficients for coefficient dampers [N s/m], the bypass openings for Hydraulic [-]."""
+    def levels(self):
+        """Realised value at demand 0 and at demand 1, in the unit a law commands (float or
+        arrays over the batch): the coefficient range [N s/m] by default."""
         return self.coefficient_range()
+
+    def vector(self) -> np.ndarray:
+        """Flat parameter vector q of this damper (scalar fields)."""
+        raise NotImplementedError
+
+    def lookup_table(self) -> np.ndarray:
+        """The 2-D table the compiled force reads (a placeholder for dampers without one)."""
+        return _NO_TABLE
+
+    @property
+    def exact_levels(self) -> bool:
+        """True when the exact integrator applies: a force -a v with the actuator at one of
+        two levels and no lag."""
+        return (self.linear_in_velocity and self.two_levels
+                and not np.any(np.asarray(getattr(self, "time_constant", 0.0)) > 0.0))
+
+
+def _check_fields(owner, damper, rules):
+    for name, (rule, unit) in rules.items():
+        object.__setattr__(damper, name, check_number(owner, name, getattr(damper, name),
+                                                      rule, unit))
+
+
+def _check_range(owner, damper):
+    c_min, c_max = np.broadcast_arrays(damper.c_min, damper.c_max)
+    if np.any(c_min > c_max):
+        i = int(np.flatnonzero(c_min > c_max)[0])
+        raise ParameterError(
+            f"{owner}: `c_min`={c_min.flat[i].item()!r} N s/m is larger than `c_max`="
+            f"{c_max.flat[i].item()!r} N s/m: the soft setting must not exceed the firm one; "
+            "swap them")
+
+
+@numba.njit(inline="always")
+def _linear_target(demand, q):
+    return q[0]
 
 
 @dataclass(frozen=True)
@@ -46,6 +128,8 @@ class Linear(Damper):
     coefficient: float = 2200.0
 
     batch_fields: ClassVar[tuple[str, ...]] = ("coefficient",)
+    two_levels: ClassVar[bool] = True
+    target_law: ClassVar = staticmethod(_linear_target)
 
     def __post_init__(self):
         object.__setattr__(self, "coefficient", check_number(
@@ -54,10 +138,19 @@ class Linear(Damper):
     def coefficient_range(self):
         return self.coefficient, self.coefficient
 
+    def vector(self):
+        return np.array([self.coefficient], dtype=float)
+
+
+@numba.njit(inline="always")
+def _two_state_target(demand, q):
+    return q[1] if demand > 0.5 else q[0]
+
 
 @dataclass(frozen=True)
 class TwoState(Damper):
-    """On-off semi-active damper switching between a soft and a firm coefficient.
+    """On-off semi-active damper switching between a soft and a firm coefficient: a demand
+    above 0.5 selects the firm one.
 
     c_min : float - coefficient when the demand is 0 (soft) [N s/m]
     c_max : float - coefficient when the demand is 1 (firm) [N s/m]
@@ -71,26 +164,118 @@ class TwoState(Damper):
 
     batch_fields: ClassVar[tuple[str, ...]] = ("c_min", "c_max", "time_constant")
     controllable: ClassVar[bool] = True
+    two_levels: ClassVar[bool] = True
+    target_law: ClassVar = staticmethod(_two_state_target)
 
     def __post_init__(self):
-        for name, rule, unit in (("c_min", "non_negative", "N s/m"),
-                                 ("c_max", "non_negative", "N s/m"),
-                                 ("time_constant", "non_negative", "s")):
-            object.__setattr__(self, name, check_number("TwoState", name, getattr(self, name),
-                                                        rule, unit))
-        c_min, c_max = np.broadcast_arrays(self.c_min, self.c_max)
-        if np.any(c_min > c_max):
-            i = int(np.flatnonzero(c_min > c_max)[0])
-            raise ParameterError(
-                f"TwoState: `c_min`={c_min.flat[i].item()!r} N s/m is larger than `c_max`="
-                f"{c_max.flat[i].item()!r} N s/m: the soft setting must not exceed the firm one; "
-                "swap them")
+        _check_fields(type(self).__name__, self, {"c_min": ("non_negative", "N s/m"),
+                                                  "c_max": ("non_negative", "N s/m"),
+                                                  "time_constant": ("non_negative", "s")})
+        _check_range(type(self).__name__, self)
 
     def coefficient_range(self):
         return self.c_min, self.c_max
 
+    def vector(self):
+        return np.array([self.c_min, self.c_max], dtype=float)
+
+
+@numba.njit(inline="always")
+def _continuous_target(demand, q):
+    return q[0] + demand * (q[1] - q[0])
+
+
+@dataclass(frozen=True)
+class Continuous(TwoState):
+    """Continuously variable damper: the coefficient c_min + u (c_max - c_min) follows the
+    demand u linearly (an ideal CDC or MR damper); fields as ``TwoState``."""
+
+    two_levels: ClassVar[bool] = False
+    target_law: ClassVar = staticmethod(_continuous_target)
+
+
+@numba.njit(inline="always")
+def _active_target(demand, q):
+    return (2.0 * demand - 1.0) * q[0]
+
+
+@numba.njit(inline="always")
+def _active_force(velocity, actuator, q, table):
+    return actuator
+
+
+@numba.njit(inline="always")
+def _active_coefficient(velocity, actuator, q, table):
+    return -actuator / velocity if velocity != 0.0 else 0.0
+
+
+@dataclass(frozen=True)
+class Active(Damper):
+    """Ideal force actuator in place of the damper (the upper reference of active suspension):
+    demand u gives the force (2u - 1) max_force on the body; it can inject energy.
+
+    max_force : float - largest force of the actuator, either way [N]
+    time_constant : float - first-order lag of the force behind its command [s]
+    """
+
+    max_force: float = 10_000.0
+    time_constant: float = 0.0
+
+    batch_fields: ClassVar[tuple[str, ...]] = ("max_force", "time_constant")
+    controllable: ClassVar[bool] = True
+    active: ClassVar[bool] = True
+    linear_in_velocity: ClassVar[bool] = False
+    target_law: ClassVar = staticmethod(_active_target)
+    force_law: ClassVar = staticmethod(_active_force)
+    coefficient_law: ClassVar = staticmethod(_active_coefficient)
+
+    def __post_init__(self):
+        _check_fields("Active", self, {"max_force": ("positive", "N"),
+                                       "time_constant": ("non_negative", "s")})
+
+    def coefficient_range(self):
+        return 0.0, 0.0
+
+    def levels(self):
+        return -np.asarray(self.max_force), self.max_force
+
+    def vector(self):
+        return np.array([self.max_force], dtype=float)
+
 
 SIZING_RULES = ("consistent", "turbulent")
+
+# layout of Hydraulic.vector()
+(_MAX_SPEED, _AREA, _VALVE, _BYPASS, _LEAKAGE, _DENSITY, _VISCOSITY, _CQ_MAX,
+ _CRITICAL) = range(9)
+
+
+@numba.njit(inline="always")
+def _hydraulic_target(demand, q):
+    return 1.0 - demand  # firm (1) closes the bypass (opening 0)
+
+
+@numba.njit(inline="always")
+def _hydraulic_table_force(velocity, opening, q, table):
+    return -velocity * hydraulics.table_coefficient(table, q[_MAX_SPEED], velocity, opening)
+
+
+@numba.njit(inline="always")
+def _hydraulic_exact_force(velocity, opening, q, table):
+    return -hydraulics.hydraulic_damper_force_kernel(
+        velocity, q[_AREA], q[_VALVE], q[_BYPASS], opening, q[_LEAKAGE], q[_DENSITY],
+        q[_VISCOSITY], q[_CQ_MAX], q[_CRITICAL])
+
+
+@numba.njit(inline="always")
+def _hydraulic_coefficient(velocity, opening, q, table):
+    return hydraulics.table_coefficient(table, q[_MAX_SPEED], velocity, opening)
+
+
+@numba.njit(inline="always")
+def _hydraulic_out_of_range(velocity, q):
+    return abs(velocity) > q[_MAX_SPEED]
+
 
 
 @dataclass(frozen=True)
@@ -144,6 +329,13 @@ class Hydraulic(Damper):
         "kinematic_viscosity", "max_flow_coefficient", "critical_flow_number",
         "bypass_pressure_fraction", "leakage_fraction", "time_constant", "max_speed")
     controllable: ClassVar[bool] = True
+    linear_in_velocity: ClassVar[bool] = False
+    actuator_is_opening: ClassVar[bool] = True
+    target_law: ClassVar = staticmethod(_hydraulic_target)
+    force_law: ClassVar = staticmethod(_hydraulic_table_force)
+    reference_force_law: ClassVar = staticmethod(_hydraulic_exact_force)
+    coefficient_law: ClassVar = staticmethod(_hydraulic_coefficient)
+    out_of_range_law: ClassVar = staticmethod(_hydraulic_out_of_range)
 
     def __post_init__(self):
         rules = {"piston_diameter": ("positive", "m"), "rod_diameter": ("non_negative", "m"),
@@ -238,6 +430,11 @@ class Hydraulic(Damper):
         firm = np.max(expanded.equivalent_coefficient(grid, 0.0), axis=-1)
         return (soft, firm) if shape else (float(soft[()]), float(firm[()]))
 
-    def actuator_levels(self):
-        """Bypass openings commanded at demand 0 (soft: open) and 1 (firm: closed) [-]."""
-        return 1.0, 0.0
+    def vector(self):
+        area, valve, bypass = self._geometry()
+        return np.array([self.max_speed, area, valve, bypass, self.leakage_fraction,
+                         self.density, self.kinematic_viscosity, self.max_flow_coefficient,
+                         self.critical_flow_number], dtype=float)
+
+    def lookup_table(self):
+        return self.table()

@@ -516,16 +516,17 @@ def travel_beyond_share(deflection, stroke_limit):
 
 
 def jerk(acceleration, sample_rate: float) -> np.ndarray:
-    """Time derivative of an acceleration: central differences inside, second-order one-sided
-    differences at both ends (``numpy.gradient``), same length.
+    """Time derivative of an acceleration as the engine streams it (``body_jerk``): the
+    backward difference (a_k - a_(k-1)) f_s between samples, 0 at the first sample; same
+    length. One definition, used by every solver.
 
-    acceleration : array_like, 1-D or 2-D (case, time), at least 3 samples - acceleration [m/s^2]
+    acceleration : array_like, 1-D or 2-D (case, time), at least 2 samples - acceleration [m/s^2]
     sample_rate : float - sample rate [Hz]
     returns : ndarray, same shape - jerk [m/s^3]
     """
     x = _signal("jerk", acceleration, "acceleration", "m/s^2")
     rate = _sample_rate("jerk", sample_rate)
-    if x.shape[-1] < 3:
+    if x.shape[-1] < 2:
         raise ParameterError(f"jerk: `acceleration` has {x.shape[-1]} samples along time: give "
-                             "at least 3")
-    return np.gradient(x, 1.0 / rate, axis=-1, edge_order=2)
+                             "at least 2")
+    return np.diff(x, axis=-1, prepend=x[..., :1]) * rate

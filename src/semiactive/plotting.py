@@ -12,7 +12,7 @@ def plot_signals(result, names, case=0, ax=None):
     if ax is None:
         _, ax = plt.subplots(figsize=(8, 3.5))
     for name in names:
-        unit, meaning = SIGNALS[name]
+        unit, meaning = SIGNALS[name][:2]
         ax.plot(result.time, result[name][case], label=f"{name} [{unit}]")
     ax.set_xlabel("time [s]")
     ax.grid(True, alpha=0.3)

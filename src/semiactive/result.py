@@ -6,14 +6,14 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from .signals import SIGNALS, SUMMARY_SIGNALS, SUMMARY_STATISTICS
+from .signals import SIGNALS, SUMMARY_SIGNALS, summary_keys
 
 
 class Summary(Mapping):
     """Summary metrics of every case, ``summary["body_acceleration_rms"]`` -> (n_cases,).
 
-    Keys are ``<signal>_<statistic>`` for the signals in ``semiactive.signals.SUMMARY_SIGNALS``
-    and the statistics "rms" and "peak" (max |x|), plus "dynamic_tyre_load_ratio" (RMS dynamic
+    Keys are ``<signal>_<statistic>`` for the entries of ``semiactive.signals.SUMMARY`` (the
+    statistics "mean", "rms" and "peak", max |x|), plus "dynamic_tyre_load_ratio" (RMS dynamic
     tyre load over the static load), "tyre_lift_off_share" (share of samples with no tyre load)
     and, with a comfort weighting, "weighted_body_acceleration_rms" (ISO 2631-1 a_w) and
     "weighted_body_acceleration_vdv"; ``units[key]`` gives the unit.
@@ -22,11 +22,9 @@ class Summary(Mapping):
     def __init__(self, table: np.ndarray, extra: dict | None = None):
         self._values = {}
         self.units = {}
-        for i, signal in enumerate(SUMMARY_SIGNALS):
-            for j, statistic in enumerate(SUMMARY_STATISTICS):
-                key = f"{signal}_{statistic}"
-                self._values[key] = table[:, i, j]
-                self.units[key] = SIGNALS[signal][0]
+        for key, i, j in summary_keys():
+            self._values[key] = table[:, i, j]
+            self.units[key] = SIGNALS[SUMMARY_SIGNALS[i]][0]
         for key, (values, unit) in (extra or {}).items():
             self._values[key] = values
             self.units[key] = unit
@@ -81,7 +79,7 @@ class Result:
     @property
     def units(self) -> dict[str, str]:
         """Unit of every signal name."""
-        return {name: unit for name, (unit, _) in SIGNALS.items()}
+        return {name: entry[0] for name, entry in SIGNALS.items()}
 
     @property
     def signal_names(self) -> tuple[str, ...]:

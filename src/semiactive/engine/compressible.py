@@ -20,11 +20,10 @@ after the seed's 10 s chirp with 570 cm^3 chambers.) w_i -> 1 as beta -> infinit
 
 In the quasi-static limit (beta -> infinity) A v = Q12(p1 - p2), so p1 - p2 = dp(A v) and
 F = -Hydraulic.force(v): the model tends to ``engine.reference``. Mechanics, road breakpoints
-(with the ideal-step impulse c2 dz / m2 on the wheel), the on-off laws switching exactly at
-their switching surface (event location) and the bypass opening with its first-order lag (a
-state; time_constant 0 makes it jump at the event) are those of ``engine.reference``; a
-controller with a ``period`` samples the state on the ``time`` grid and holds its demand, as
-there.
+(with the ideal-step impulse c2 dz / m2 on the wheel), the control (any law: event location
+or sampling, sensing, delay) and the bypass opening with its first-order lag (a state;
+time_constant 0 makes it jump with the demand) come from the loop the reference solver uses
+(``engine.segments``).
 
 State s = [x, x', y, y', k, p1, p2] (SI, absolute pressures). The pressure modes are stiff
 (relaxation rate 2 beta (G_d + G_b) / V0: ~3e4 1/s with the bypass closed on the seed damper
@@ -47,22 +46,16 @@ import numba
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .. import control
-from ..exceptions import IncompatibleComponentsError, SimulationError
+from ..exceptions import SimulationError
 from ..hydraulics import (
     _bypass_diameter_at_kernel,
     effective_bulk_modulus_kernel,
     orifice_flow_kernel,
 )
 from ..signals import SIGNAL_INDEX
-from .reference import (
-    assemble_signals,
-    check_switch_count,
-    control_stops,
-    demand_of,
-    evaluate_segments,
-    switching_event,
-)
+from .batch import RunPlan
+from .reference import sample_signals
+from .segments import CaseControl, evaluate_segments, integrate
 
 SOLVER_NAME = "Radau (compressible chambers)"
 
@@ -79,7 +72,6 @@ PRESSURE_FLOOR = 1.0
 """Smallest absolute pressure at which the bulk modulus is evaluated (below vacuum it is not
 defined with entrained air) [Pa]."""
 
-_SUPPORTED_LAWS = (control.PASSIVE, control.SIGN_SWITCHING)
 _STATES = 7
 _GAUSS_NODES, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(8)
 _OPENING, _P1, _P2 = 4, 5, 6
@@ -317,34 +309,19 @@ def _parameters(car, damper):
         dtype=float)
 
 
-def _check_controller(controller):
-    if controller.kind not in _SUPPORTED_LAWS:
-        raise IncompatibleComponentsError(
-            f"simulate: the {type(controller).__name__} law is not available with compressible "
-            "chambers (Hydraulic(chambers=...)), which support Passive and SignSwitching; use "
-            "Hydraulic(chambers=None) for the quasi-static damper")
-
-
-def run_case(car, damper, controller, road, time, initial_state) -> ChamberRun:
-    """Integrate one case of a Hydraulic damper with ``chambers`` set.
-
-    car, damper, controller, road : components with scalar fields
-    time : ndarray - sample times, from 0 [s]
-    initial_state : array_like - [x, x', y, y'] at t = 0 [m, m/s, m, m/s]; both chambers start
-        at the precharge pressure and the opening at its commanded level
-    """
-    _check_controller(controller)
+def run_case(plan: RunPlan, case: int) -> ChamberRun:
+    """Integrate case ``case`` of a plan whose damper is a Hydraulic with ``chambers`` set;
+    both chambers start at the precharge pressure and the opening at its commanded level."""
+    car, damper, _, road = plan.case_components(case)
     chambers = damper.chambers
     p = _parameters(car, damper)
-    c2, m2 = car.tyre_damping, car.unsprung_mass
-    levels = tuple(float(v) for v in damper.actuator_levels())
     area = float(damper.active_area)
     stroke = chambers.stroke(area)
-
+    control = CaseControl(plan, case)
     road_at = _cached_road(road)
 
     def rhs(t, s, demand):
-        return derivatives(s, *road_at(t), levels[int(demand)], p)
+        return derivatives(s, *road_at(t), control.target(demand), p)
 
     def jac(t, s, demand):
         return jacobian(s, p)
@@ -356,62 +333,47 @@ def run_case(car, damper, controller, road, time, initial_state) -> ChamberRun:
         event.direction = -1.0
         return event
 
-    stroke_events = [end_of_stroke(1.0), end_of_stroke(-1.0)]
-    atol = np.array([ATOL_MECHANICS] * 5 + [ATOL_PRESSURE] * 2)
-    breakpoints, samples, stops = control_stops(controller, road, time)
-
-    state = np.concatenate([np.asarray(initial_state, dtype=float),
-                            [0.0, chambers.precharge_pressure, chambers.precharge_pressure]])
-    if abs(state[0] - state[2]) >= (1.0 - END_OF_STROKE_FRACTION) * stroke:
+    initial = plan.initial_state[case]
+    state = np.concatenate([initial, [0.0, chambers.precharge_pressure,
+                                      chambers.precharge_pressure]])
+    if abs(initial[0] - initial[2]) >= (1.0 - END_OF_STROKE_FRACTION) * stroke:
         _raise_end_of_stroke(damper, chambers, stroke, 0.0)
-    demand = demand_of(controller, state)
-    state[_OPENING] = levels[int(demand)]
-    segments = []  # (t0, dense solution, demand)
-    extremes = _pressure_extremes(np.zeros(1), state[:, None], chambers.chamber_volume, area)
-    t0 = 0.0
-    for stop in stops:
-        while t0 < stop:
-            events = list(stroke_events)
-            switch = None if samples else switching_event(controller, demand)
-            if switch is not None:
-                events.append(switch)
-            sol = solve_ivp(rhs, (t0, stop), state, method="Radau", rtol=RTOL, atol=atol,
-                            jac=jac, dense_output=True, events=events, args=(demand,))
-            if not sol.success:
-                raise SimulationError(
-                    f"compressible chambers: the Radau solver failed at t = {sol.t[-1]:.6g} s "
-                    f"({sol.message}); check the ChamberModel values")
-            extremes = _merge(extremes, _pressure_extremes(sol.t, sol.y, chambers.chamber_volume,
-                                                           area))
-            segments.append((t0, sol.sol, demand))
-            state = sol.y[:, -1].copy()
-            t0 = float(sol.t[-1])
-            if sol.status == 1:
-                if sol.t_events[0].size or sol.t_events[1].size:
-                    _raise_end_of_stroke(damper, chambers, stroke, t0)
-                demand = 1.0 - demand
-                if damper.time_constant == 0.0:
-                    state[_OPENING] = levels[int(demand)]
-            check_switch_count(controller, segments, t0)
-        if stop in breakpoints:
-            jump = road.displacement(stop) - road.displacement(np.nextafter(stop, -np.inf))
-            state[3] += c2 * jump / m2
-        if stop in samples:
-            demand = demand_of(controller, state)
-            if damper.time_constant == 0.0:
-                state[_OPENING] = levels[int(demand)]
-    signals, pressures = _sample(segments, time, car, damper, road)
-    states = np.zeros((_STATES, time.size))
+    extremes = [_pressure_extremes(np.zeros(1), state[:, None], chambers.chamber_volume, area)]
+
+    def track(sol):
+        extremes[0] = _merge(extremes[0], _pressure_extremes(sol.t, sol.y,
+                                                             chambers.chamber_volume, area))
+
+    segments = integrate(
+        plan, road, control, rhs, state, method="Radau", rtol=RTOL,
+        atol=np.array([ATOL_MECHANICS] * 5 + [ATOL_PRESSURE] * 2), jac=jac,
+        extra_events=[end_of_stroke(1.0), end_of_stroke(-1.0)],
+        on_extra_event=lambda sol, t: _raise_end_of_stroke(damper, chambers, stroke, t),
+        on_segment=track)
+    signals, pressures = _sample(plan, case, segments, damper, road)
+    states = np.zeros((_STATES, plan.time.size))
     states[0] = signals[SIGNAL_INDEX["suspension_deflection"]]
     states[_P1:] = pressures
-    extremes = _merge(extremes, _pressure_extremes(time, states, chambers.chamber_volume, area))
-    return ChamberRun(signals, pressures, *extremes, pressure_messages(chambers, *extremes))
+    lowest = _merge(extremes[0], _pressure_extremes(plan.time, states, chambers.chamber_volume,
+                                                    area))
+    return ChamberRun(signals, pressures, *lowest, pressure_messages(chambers, *lowest))
 
 
-def simulate_case(car, damper, controller, road, time, initial_state):
-    """Integrate one case: its signals sampled at ``time`` (n_signals, n_samples) and a list of
-    diagnostic messages; arguments as in ``run_case``."""
-    run = run_case(car, damper, controller, road, time, initial_state)
+def run_single(car, damper, controller, road, time, initial_state=None) -> ChamberRun:
+    """``run_case`` of one case given by its components (scalar fields) on the grid ``time``
+    (uniform, from 0) [s]; ``initial_state`` as in ``simulate``."""
+    from .batch import plan as make_plan
+
+    one = make_plan(car, damper, controller, road, duration=float(time[-1]),
+                    dt=float(time[1] - time[0]), signals=[], integrator="auto",
+                    initial_state=initial_state, comfort_weighting=None)
+    return run_case(one, 0)
+
+
+def simulate_case(plan: RunPlan, case: int):
+    """Integrate one case: its signals sampled at ``plan.time`` (n_signals, n_samples) and a
+    list of diagnostic messages; see ``run_case``."""
+    run = run_case(plan, case)
     return run.signals, run.messages
 
 
@@ -485,13 +447,14 @@ def pressure_messages(chambers, lowest_pressure, lowest_time, largest_split):
                       "bar absolute)"]
 
 
-def _sample(segments, time, car, damper, road):
-    """Signals (n_signals, n) and chamber pressures (2, n) at ``time`` from the dense output."""
-    states, demand = evaluate_segments(segments, time, _STATES)
+def _sample(plan, case, segments, damper, road):
+    """Signals (n_signals, n) and chamber pressures (2, n) at the samples from the dense
+    output."""
+    states, demand = evaluate_segments(segments, plan.time, _STATES)
     x, vx, y, vy, opening, p1, p2 = states
     opening = np.clip(opening, 0.0, 1.0)  # the lag keeps it inside; clip integration noise only
     damper_force = -damper.active_area * (p1 - p2)
     coefficient = damper.equivalent_coefficient(vx - vy, opening)
-    signals = assemble_signals(time, car, road, x, vx, y, vy, damper_force, coefficient, demand,
-                               opening)
+    signals = sample_signals(plan, case, road, states, damper_force, coefficient, demand,
+                             opening)
     return signals, np.vstack([p1, p2])

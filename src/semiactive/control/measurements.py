@@ -1,0 +1,58 @@
+"""The measurement vector every control law may read, one named table.
+
+A law's ``demand(m, p)`` and ``switching(m, p)`` get ``m``, a float64 vector laid out as
+``MEASUREMENTS``; the constants below are its indices (numba folds them into the compiled
+code). With ideal sensing the entries are the exact values of the model; with production
+sensing (``sensing.Sensing``) they are what an ECU estimates from its sensors. Sign convention:
+``suspension_deflection = body - wheel displacement`` (positive = extension), velocities and
+accelerations positive up.
+
+``soft_level`` and ``firm_level`` are not measurements but the damper's realised value at
+demand 0 and 1, in the unit a law commands: a damping coefficient [N s/m], or a force [N] for
+the ideal actuator ``dampers.Active``. A law that computes a desired coefficient turns it into
+a demand with ``coefficient_demand``.
+"""
+
+from __future__ import annotations
+
+import numba
+
+MEASUREMENTS: dict[str, tuple[str, str]] = {
+    "suspension_deflection": ("m", "body minus wheel displacement from the calibrated neutral "
+                                   "position, z_def (ride-height sensor)"),
+    "suspension_velocity": ("m/s", "time derivative of the suspension deflection"),
+    "body_velocity": ("m/s", "absolute body velocity (integrated body accelerometer)"),
+    "body_acceleration": ("m/s^2", "body acceleration (body accelerometer)"),
+    "wheel_velocity": ("m/s", "absolute wheel velocity (integrated wheel accelerometer)"),
+    "wheel_acceleration": ("m/s^2", "wheel acceleration (wheel accelerometer)"),
+    "tyre_deflection": ("m", "wheel minus road displacement; estimated from the two "
+                             "accelerometers as -(m1 a_body + m2 a_wheel) / k2 in production "
+                             "sensing"),
+    "soft_level": ("N s/m or N", "the damper's realised coefficient (force for Active) at "
+                                 "demand 0"),
+    "firm_level": ("N s/m or N", "the same at demand 1"),
+}
+
+MEASUREMENT_NAMES: tuple[str, ...] = tuple(MEASUREMENTS)
+N_MEASUREMENTS = len(MEASUREMENTS)
+
+(DEFLECTION, DEFLECTION_VELOCITY, BODY_VELOCITY, BODY_ACCELERATION, WHEEL_VELOCITY,
+ WHEEL_ACCELERATION, TYRE_DEFLECTION, SOFT_LEVEL, FIRM_LEVEL) = range(N_MEASUREMENTS)
+
+DEMAND_DEPENDENT = ("body_acceleration", "wheel_acceleration")
+"""Measurements that change the moment the damper does: a law reading them cannot be
+event-located (its switching surface moves with its own demand), the reference solver samples
+it instead."""
+
+
+@numba.njit(inline="always")
+def coefficient_demand(coefficient, m):
+    """Demand in [0, 1] that asks the damper for ``coefficient`` [N s/m]: 0 at or below its
+    soft level, 1 at or above its firm level, linear between (a damper with equal levels gets
+    1 when asked for more than its level, else 0)."""
+    soft = m[SOFT_LEVEL]
+    firm = m[FIRM_LEVEL]
+    if firm <= soft:
+        return 1.0 if coefficient > soft else 0.0
+    u = (coefficient - soft) / (firm - soft)
+    return min(max(u, 0.0), 1.0)

@@ -1,0 +1,406 @@
+"""A run prepared for any back-end: the batch of cases, the time grid, the checks of the step,
+and every per-case array the solvers read (``RunPlan``).
+
+``plan(...)`` broadcasts the array parameters of the components into cases, refuses a step
+that the car's fastest mode, the road or the comfort filter cannot bear, and evaluates each
+component's contract once per distinct case: the law's parameter vector, the damper's vector,
+table and levels, the roads' samples.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from .. import metrics
+from .._validation import check_choice, check_number
+from ..control.base import Controller
+from ..dampers import Damper
+from ..exceptions import IncompatibleComponentsError, ParameterError
+from ..roads.base import Road
+from ..signals import SIGNAL_INDEX, SIGNAL_NAMES
+from ..vehicle import STANDARD_GRAVITY, QuarterCar
+from .kernel import EXACT, RK4
+from .linear import eigenvalues
+
+INTEGRATORS = ("auto", "exact", "rk4")
+RK4_STABILITY_LIMIT = 2.5
+"""Largest |lambda| dt allowed with RK4 (its stability boundary is 2.785 on the real axis)."""
+SAMPLES_PER_PERIOD = 8
+"""Fewest steps per period of the fastest oscillating mode (the sampled controller and the
+recorded signals must resolve the wheel hop)."""
+ROAD_SAMPLES_PER_PERIOD = 4
+"""Fewest steps per period of the road's highest frequency: the engine's cubic-Hermite road
+(exact derivatives at the samples) is then within about 2 % in amplitude."""
+CAR_FIELDS = ("sprung_mass", "unsprung_mass", "spring_stiffness", "tyre_stiffness",
+              "tyre_damping")
+
+
+@dataclasses.dataclass(frozen=True)
+class Batch:
+    """Per-case parameter values after broadcasting (one entry per batch field)."""
+
+    shape: tuple[int, ...]
+    values: dict[str, np.ndarray]  # "component.field" -> (n_cases,)
+    swept: tuple[str, ...]
+
+    @property
+    def size(self) -> int:
+        return math.prod(self.shape)
+
+    def component(self, prefix, component, case):
+        """Scalar copy of ``component`` for one case."""
+        changes = {name.split(".", 1)[1]: self.values[name][case].item()
+                   for name in self.swept if name.startswith(prefix + ".")}
+        return dataclasses.replace(component, **changes) if changes else component
+
+    def distinct(self, components: dict):
+        """Scalar copies of the ``components`` ({prefix: component}), one tuple per distinct
+        combination of their swept fields, and the index of each case's tuple (n_cases,)."""
+        swept = [name for name in self.swept if name.split(".", 1)[0] in components]
+        if not swept:
+            return [tuple(components.values())], np.zeros(self.size, dtype=np.int64)
+        rows, index = unique_rows([self.values[name] for name in swept])
+        first = [int(np.flatnonzero(index == r)[0]) for r in range(len(rows))]
+        variants = [tuple(self.component(prefix, c, case) for prefix, c in components.items())
+                    for case in first]
+        return variants, index.astype(np.int64)
+
+    def per_case(self, components: dict, evaluate):
+        """``evaluate(*scalar components)`` for every case, computed once per distinct
+        combination and stacked: (n_cases, ...)."""
+        variants, index = self.distinct(components)
+        rows = np.array([np.asarray(evaluate(*variant), dtype=float) for variant in variants])
+        return np.ascontiguousarray(rows[index])
+
+
+def unique_rows(columns):
+    """Unique rows of stacked per-case columns and, for each case, its row index."""
+    table = np.column_stack(columns)
+    unique, inverse = np.unique(table, axis=0, return_inverse=True)
+    return unique, inverse.reshape(-1)
+
+
+def broadcast(components: dict) -> Batch:
+    """Broadcast the array fields of ``components`` ({prefix: component}) into cases."""
+    arrays = {}
+    for prefix, component in components.items():
+        for field in component.batch_fields:
+            arrays[f"{prefix}.{field}"] = np.asarray(getattr(component, field))
+    try:
+        shape = np.broadcast_shapes(*(a.shape for a in arrays.values()))
+    except ValueError:
+        shapes = ", ".join(f"{k}: {a.shape}" for k, a in arrays.items() if a.ndim)
+        raise ParameterError(
+            f"simulate: the array parameters do not broadcast together ({shapes}); give them "
+            "equal shapes, or shapes like (n, 1) and (1, m) for a grid of cases") from None
+    values = {k: np.broadcast_to(a, shape).reshape(-1) for k, a in arrays.items()}
+    swept = tuple(k for k, a in arrays.items() if a.ndim > 0)
+    return Batch(tuple(shape), values, swept)
+
+
+@dataclasses.dataclass(frozen=True)
+class RunPlan:
+    """Everything a back-end needs for one batch (arrays per case have n_cases rows).
+
+    car, damper, controller, road : the components as given
+    batch : Batch; time : sample times [s]; dt : step [s]
+    period_steps, delay_steps : control period and delay in steps
+    keep : names of the kept histories
+    integrator : EXACT or RK4
+    car_values : (n, 5) m1, m2, k1, k2, c2; law_parameters : (n, n_p)
+    control : (n, 2) hysteresis and largest demand change per control sample
+    sensing : the Sensing vector at the control period
+    damper_parameters : (n, n_q); tables : (n_tables, r, c); table_of_case : (n,)
+    levels : (n, 2) the damper's realised value at demand 0 and 1
+    time_constant : (n,) [s]; initial_state : (n, 4); sos : comfort sections (m, 6)
+    static_load : (n,) [N]; comfort_weighting : name or None
+    """
+
+    car: QuarterCar
+    damper: Damper
+    controller: Controller
+    road: Road
+    batch: Batch
+    time: np.ndarray
+    dt: float
+    period_steps: int
+    delay_steps: int
+    keep: tuple[str, ...]
+    integrator: int
+    car_values: np.ndarray
+    law_parameters: np.ndarray
+    control: np.ndarray
+    sensing: np.ndarray
+    damper_parameters: np.ndarray
+    tables: np.ndarray
+    table_of_case: np.ndarray
+    levels: np.ndarray
+    time_constant: np.ndarray
+    initial_state: np.ndarray
+    sos: np.ndarray
+    static_load: np.ndarray
+    comfort_weighting: str | None
+
+    @property
+    def n_cases(self) -> int:
+        return self.batch.size
+
+    @property
+    def on_off(self) -> bool:
+        return bool(self.controller.on_off)
+
+    def case_components(self, case):
+        """Scalar (car, damper, controller, road) of one case."""
+        b = self.batch
+        return (b.component("car", self.car, case), b.component("damper", self.damper, case),
+                b.component("controller", self.controller, case),
+                b.component("road", self.road, case))
+
+
+def check_types(car, damper, controller, road):
+    """Refuse components of the wrong kind, or a law its damper cannot serve."""
+    examples = {"car": 'sa.parameter_set("goszczak2020")', "damper": "sa.dampers.Linear(2200.0)",
+                "controller": "sa.control.Passive()", "road": "sa.roads.Chirp()"}
+    for name, value, cls in (("car", car, QuarterCar), ("damper", damper, Damper),
+                             ("controller", controller, Controller), ("road", road, Road)):
+        if not isinstance(value, cls):
+            raise ParameterError(
+                f"simulate: `{name}`={value!r} is not a {cls.__module__}.{cls.__name__}; "
+                f"build one, e.g. {examples[name]}")
+    law = type(controller)
+    if (law.switching if controller.on_off else law.demand) is None:
+        raise IncompatibleComponentsError(
+            f"simulate: the {law.__name__} law defines no compiled rule (a `switching` "
+            "function for an on-off law or a `demand` function); see docs/engine.md, "
+            "'Extending'")
+    if type(damper).target_law is None:
+        raise IncompatibleComponentsError(
+            f"simulate: the {type(damper).__name__} damper defines no compiled `target_law`; "
+            "see docs/engine.md, 'Extending'")
+    if not damper.controllable and type(controller).__name__ != "Passive":
+        raise IncompatibleComponentsError(
+            f"simulate: the {law.__name__} law cannot drive a {type(damper).__name__} damper, "
+            "whose damping is fixed; use sa.dampers.TwoState(c_min=..., c_max=...) or the "
+            "Passive controller")
+    if damper.active != controller.active and type(controller).__name__ != "Passive":
+        if damper.active:
+            raise IncompatibleComponentsError(
+                f"simulate: the {law.__name__} law asks for damping coefficients, but "
+                "dampers.Active is a force actuator; use sa.control.ActiveLQR with it, or a "
+                "semi-active damper (TwoState, Continuous, Hydraulic)")
+        raise IncompatibleComponentsError(
+            f"simulate: the {law.__name__} law commands an active force, which a "
+            f"{type(damper).__name__} damper cannot give; use sa.dampers.Active(max_force=...)")
+
+
+def time_grid(road, duration, dt):
+    """(dt, sample times) of a run, refusing a duration that is not a whole number of steps."""
+    dt = check_number("simulate", "dt", dt, "positive", "s", fix="give a step such as 1e-3 s")
+    if duration is None:
+        duration = road.natural_duration
+        if duration is None:
+            raise ParameterError(
+                f"simulate: `duration` is required for a {type(road).__name__} road, which has "
+                "no natural length; give e.g. duration=5.0 (seconds)")
+        if np.ndim(duration) > 0:
+            raise ParameterError(
+                f"simulate: the {type(road).__name__} roads of the batch last "
+                f"{np.min(duration):g} to {np.max(duration):g} s; give one `duration` (at "
+                f"most {np.min(duration):g} s to stay on every road)")
+    duration = check_number("simulate", "duration", duration, "positive", "s")
+    if not isinstance(dt, float) or not isinstance(duration, float):
+        raise ParameterError("simulate: `dt` and `duration` must be scalars, not arrays")
+    if dt >= duration:
+        raise ParameterError(
+            f"simulate: `dt`={dt} s is not smaller than `duration`={duration} s; use a step "
+            f"of at most {duration / 100:g} s")
+    n_steps = round(duration / dt)
+    if abs(n_steps * dt - duration) > 1e-9 * duration:
+        raise ParameterError(
+            f"simulate: `duration`={duration} s is not a whole number of steps `dt`={dt} s; "
+            f"use duration={n_steps * dt:.10g} s or a step that divides it")
+    return dt, np.arange(n_steps + 1) * dt
+
+
+def _whole_steps(controller, name, value, dt, minimum):
+    ratio = value / dt
+    steps = round(ratio)
+    if steps < minimum or abs(steps - ratio) > 1e-9 * max(ratio, 1.0):
+        raise ParameterError(
+            f"{type(controller).__name__}: `{name}`={value} s is not a whole multiple of "
+            f"`dt`={dt} s; use {name}={max(steps, minimum) * dt:.10g} s or a step that "
+            "divides it")
+    return steps
+
+
+def control_timing(controller, dt, duration):
+    """(period, delay) of the controller in whole steps."""
+    period = 1 if controller.period is None else _whole_steps(controller, "period",
+                                                             controller.period, dt, 1)
+    delay = _whole_steps(controller, "delay", controller.delay, dt, 0)
+    if controller.period is not None and controller.period >= duration:
+        raise ParameterError(
+            f"{type(controller).__name__}: `period`={controller.period} s is not shorter than "
+            f"the run ({duration:g} s): the law would act once; give a period of at most "
+            f"{duration / 10:g} s")
+    if controller.delay >= duration:
+        raise ParameterError(
+            f"{type(controller).__name__}: `delay`={controller.delay} s is not shorter than "
+            f"the run ({duration:g} s): no demand would ever act; give a delay of a few "
+            "milliseconds")
+    return period, delay
+
+
+def check_step(combos, dt, integrator):
+    """Refuse a step too large for the fastest mode of any (car, coefficient) combination."""
+    lam = eigenvalues(*combos.T)
+    magnitude = np.abs(lam).max()
+    oscillation = np.abs(lam.imag).max() / (2 * np.pi)
+    if integrator == RK4 and magnitude * dt > RK4_STABILITY_LIMIT:
+        limit = RK4_STABILITY_LIMIT / magnitude
+        raise ParameterError(
+            f"simulate: `dt`={dt} s is too large for the fastest mode of the car "
+            f"(|lambda| = {magnitude:.4g} 1/s) with the RK4 integrator: use dt <= {limit:.3g} s")
+    if oscillation * dt * SAMPLES_PER_PERIOD > 1.0:
+        limit = 1.0 / (SAMPLES_PER_PERIOD * oscillation)
+        raise ParameterError(
+            f"simulate: `dt`={dt} s is too large for the fastest mode of the car, at "
+            f"{oscillation:.3g} Hz (wheel hop), with the "
+            f"{'exact' if integrator == EXACT else 'RK4'} integrator: use "
+            f"dt <= {limit:.3g} s ({SAMPLES_PER_PERIOD} steps per period)")
+
+
+def check_road_step(road, dt):
+    """Refuse a step too coarse for the road's highest frequency."""
+    highest = road.max_frequency
+    if highest is None:
+        return
+    highest = float(np.max(highest))
+    if highest * dt * ROAD_SAMPLES_PER_PERIOD > 1.0:
+        limit = 1.0 / (ROAD_SAMPLES_PER_PERIOD * highest)
+        raise ParameterError(
+            f"simulate: `dt`={dt} s is too large for the {type(road).__name__} road, which "
+            f"excites up to {highest:.4g} Hz: use dt <= {limit:.3g} s "
+            f"({ROAD_SAMPLES_PER_PERIOD} steps per period), or smooth the road")
+
+
+def choose_integrator(integrator, damper):
+    """EXACT where the damper allows it (a force -a v at two levels, no lag), else RK4."""
+    choice = check_choice("simulate", "integrator", integrator, INTEGRATORS)
+    if choice == "exact" and not damper.exact_levels:
+        name = type(damper).__name__
+        reason = (f"the {name} damper's force is nonlinear in the velocity"
+                  if not damper.linear_in_velocity else
+                  f"the {name} damper's coefficient takes more than two levels"
+                  if not damper.two_levels else "the damper has a time constant > 0")
+        raise IncompatibleComponentsError(
+            "simulate: `integrator`='exact' needs a linear damper whose coefficient is constant "
+            f"over each step, but {reason}; use integrator='rk4' or 'auto'")
+    if choice == "rk4" or (choice == "auto" and not damper.exact_levels):
+        return RK4
+    return EXACT
+
+
+def kept_signals(signals):
+    """The names of the histories to keep (None: all)."""
+    if signals is None:
+        return SIGNAL_NAMES
+    if isinstance(signals, str) or not hasattr(signals, "__iter__"):
+        raise ParameterError(
+            f"simulate: `signals`={signals!r} must be a list of signal names, e.g. "
+            "['body_acceleration'], [] for none or None for all")
+    for name in signals:
+        check_choice("simulate", "signals", name, SIGNAL_NAMES)
+    return tuple(dict.fromkeys(signals))
+
+
+def initial_states(initial_state, batch, road):
+    """Initial state of every case (n_cases, 4): at rest, given, or riding on the road."""
+    if isinstance(initial_state, str) and initial_state == "road":
+        variants, road_of_case = batch.distinct({"road": road})
+        start = np.array([[v.displacement(0.0), v.velocity(0.0)] for (v,) in variants])
+        return np.ascontiguousarray(start[road_of_case][:, [0, 1, 0, 1]])
+    try:
+        state0 = np.zeros(4) if initial_state is None else np.asarray(initial_state, float)
+    except (TypeError, ValueError):
+        state0 = np.full(1, np.nan)
+    if state0.shape != (4,) or not np.all(np.isfinite(state0)):
+        raise ParameterError(
+            f"simulate: `initial_state`={initial_state!r} must be 4 finite numbers "
+            "[body displacement m, body velocity m/s, wheel displacement m, wheel velocity m/s] "
+            'or "road"')
+    return np.tile(state0, (batch.size, 1))
+
+
+def comfort_filter(weighting, dt):
+    """Second-order sections of the comfort weighting at the step's rate (none for None)."""
+    if weighting is None:
+        return np.zeros((0, 6))
+    check_choice("simulate", "comfort_weighting", weighting, metrics.WEIGHTINGS)
+    try:
+        return metrics.weighting_sos(weighting, 1.0 / dt)
+    except ParameterError as error:
+        raise ParameterError(
+            f"simulate: `dt`={dt} s is too coarse for the {weighting} comfort weighting "
+            f"({error}); use a smaller dt or comfort_weighting=None") from None
+
+
+def _per_case_pair(pair, shape):
+    """(soft, firm) values broadcast to the batch: (n_cases, 2)."""
+    return np.ascontiguousarray(np.column_stack(
+        [np.broadcast_to(np.asarray(p, float), shape).reshape(-1) for p in pair]))
+
+
+def plan(car, damper, controller, road, *, duration, dt, signals, integrator, initial_state,
+         comfort_weighting) -> RunPlan:
+    """Check a run and prepare its per-case arrays (see ``RunPlan``)."""
+    check_types(car, damper, controller, road)
+    dt, time = time_grid(road, duration, dt)
+    period_steps, delay_steps = control_timing(controller, dt, float(time[-1]))
+    keep = kept_signals(signals)
+    components = {"car": car, "damper": damper, "controller": controller, "road": road}
+    batch = broadcast(components)
+    v = batch.values
+    car_values = np.ascontiguousarray(np.column_stack(
+        [np.broadcast_to(np.asarray(getattr(car, f), float), batch.shape).reshape(-1)
+         for f in CAR_FIELDS]))
+    integrator_code = choose_integrator(integrator, damper)
+    coefficients = _per_case_pair(damper.coefficient_range(), batch.shape)
+    combos, _ = unique_rows([np.repeat(car_values[:, j], 2) for j in range(5)]
+                            + [coefficients.reshape(-1)])
+    check_step(combos, dt, integrator_code)
+    check_road_step(road, dt)
+    sos = comfort_filter(comfort_weighting, dt)
+    law_parameters = batch.per_case({"car": car, "controller": controller},
+                                    lambda c, law: law.parameters(c))
+    if law_parameters.ndim == 1 or law_parameters.shape[1] == 0:
+        law_parameters = np.zeros((batch.size, 1))
+    damper_parameters = batch.per_case({"damper": damper}, lambda d: d.vector())
+    variants, table_of_case = batch.distinct({"damper": damper})
+    tables = np.ascontiguousarray(np.stack([d.lookup_table() for (d,) in variants]))
+    period = period_steps * dt
+    max_change = (np.inf if controller.rate_limit is None
+                  else controller.rate_limit * period)
+    control = np.tile([controller.hysteresis, max_change], (batch.size, 1))
+    time_constant = np.ascontiguousarray(np.broadcast_to(
+        np.asarray(getattr(damper, "time_constant", 0.0), float), batch.shape).reshape(-1))
+    static_load = np.ascontiguousarray(
+        (car_values[:, 0] + car_values[:, 1]) * STANDARD_GRAVITY)
+    return RunPlan(
+        car=car, damper=damper, controller=controller, road=road, batch=batch, time=time, dt=dt,
+        period_steps=period_steps, delay_steps=delay_steps, keep=keep,
+        integrator=integrator_code, car_values=car_values, law_parameters=law_parameters,
+        control=np.ascontiguousarray(control), sensing=controller.sensing.vector(period),
+        damper_parameters=damper_parameters, tables=tables,
+        table_of_case=table_of_case.astype(np.int64),
+        levels=_per_case_pair(damper.levels(), batch.shape), time_constant=time_constant,
+        initial_state=initial_states(initial_state, batch, road), sos=sos,
+        static_load=static_load, comfort_weighting=comfort_weighting)
+
+
+def keep_indices(keep):
+    """Signal indices of the kept histories (int64 array)."""
+    return np.array([SIGNAL_INDEX[k] for k in keep], dtype=np.int64)

@@ -1,0 +1,113 @@
+"""One compiled kernel per (law, damper) pair, generated from ``_kernel_template``.
+
+The generated module binds the pair's compiled functions to the names the template calls and
+writes the signal and summary code from the tables of ``semiactive.signals``; it is written
+into the package's keyed cache directory (``semiactive._compiled``), so that its numba cache
+is keyed on the whole package source: an edit of a law, a damper, the hydraulics or a signal
+definition can never run stale machine code. Generated once per source version, compiled once
+(numba ``cache=True``), then loaded from disk.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import importlib.util
+import inspect
+import os
+import pathlib
+import re
+import sys
+import tempfile
+import uuid
+
+from .. import _compiled
+from ..signals import SIGNAL_INDEX, SIGNALS, SUMMARY_SIGNALS
+
+_TEMPLATE = pathlib.Path(__file__).with_name("_kernel_template.py")
+_BLOCK = re.compile(r"^( *)# <(?P<name>\w+)>\n.*?^ *# </(?P=name)>\n", re.S | re.M)
+
+
+def fingerprint(cls) -> str:
+    """sha256 of the source file defining ``cls`` when it lies outside this package (the
+    package's own source already keys the cache directory), so that a user's law or damper
+    edited in their own file is recompiled; a class without a source file (typed into an
+    interpreter) gets a fresh token, i.e. no reuse across processes."""
+    module = sys.modules.get(cls.__module__)
+    path = getattr(module, "__file__", None)
+    if path and pathlib.Path(path).resolve().is_relative_to(_compiled.PACKAGE_ROOT):
+        return "package"
+    try:
+        text = pathlib.Path(inspect.getsourcefile(cls)).read_bytes()
+    except (TypeError, OSError):
+        return uuid.uuid4().hex
+    return hashlib.sha256(text).hexdigest()[:16]
+
+
+def _header(law_class, on_off, damper_class):
+    law = f"{law_class.__module__}:{law_class.__qualname__}"
+    damper = f"{damper_class.__module__}:{damper_class.__qualname__}"
+    lines = [
+        f"# generated for the law {law} ({'on-off' if on_off else 'continuous'}) and the "
+        f"damper {damper}",
+        f"# sources: law {fingerprint(law_class)}, damper {fingerprint(damper_class)}",
+        f"from {law_class.__module__} import {law_class.__qualname__} as _Law",
+        f"from {damper_class.__module__} import {damper_class.__qualname__} as _Damper",
+        "law_switching = _Law.switching if _Law.switching is not None else _Law.demand",
+        "law_demand = _Law.demand if _Law.demand is not None else _Law.switching",
+        f"LAW_ON_OFF = {bool(on_off)}",
+        "damper_target = _Damper.target_law",
+        "damper_force = _Damper.force_law",
+        "damper_coefficient = _Damper.coefficient_law",
+        "damper_out_of_range = _Damper.out_of_range_law",
+        f"ACTUATOR_IS_OPENING = {bool(getattr(damper_class, 'actuator_is_opening', False))}",
+    ]
+    return lines
+
+
+def _summary_lines():
+    return [f"accumulate(sums, squares, peaks, {j}, {SIGNALS[name][2]})"
+            for j, name in enumerate(SUMMARY_SIGNALS)]
+
+
+def _signal_lines():
+    return [f"values[{index}] = {SIGNALS[name][2]}" for name, index in SIGNAL_INDEX.items()]
+
+
+def source(law_class, on_off, damper_class) -> str:
+    """Python source of the kernel module for this pair."""
+    text = _TEMPLATE.read_text()
+    blocks = {"header": _header(law_class, on_off, damper_class),
+              "summary": _summary_lines(), "signals": _signal_lines()}
+
+    def replace(match):
+        indent = match.group(1)
+        return "".join(f"{indent}{line}\n" for line in blocks[match.group("name")])
+    return _BLOCK.sub(replace, text)
+
+
+def _identifier(cls):
+    return re.sub(r"\W", "_", f"{cls.__module__}_{cls.__qualname__}")
+
+
+@functools.lru_cache(maxsize=None)
+def kernel(law_class, on_off, damper_class):
+    """The compiled ``run_batch`` of this (law class, on-off form, damper class)."""
+    name = "_".join(["kernel", _identifier(law_class), "onoff" if on_off else "continuous",
+                     _identifier(damper_class)])
+    directory = _compiled.CACHE_DIR / "kernels"
+    directory.mkdir(parents=True, exist_ok=True)
+    path = directory / f"{name}.py"
+    text = source(law_class, on_off, damper_class)
+    if not path.exists() or path.read_text() != text:
+        handle, temporary = tempfile.mkstemp(dir=directory, suffix=".tmp")
+        with os.fdopen(handle, "w") as stream:
+            stream.write(text)
+        os.replace(temporary, path)  # atomic: concurrent processes see a whole file
+    module_name = f"semiactive._generated.{name}"
+    spec = importlib.util.spec_from_file_location(module_name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[module_name] = module
+    with _compiled.keyed_numba_cache():
+        spec.loader.exec_module(module)
+    return module.run_batch

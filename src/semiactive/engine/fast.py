@@ -1,0 +1,77 @@
+"""The compiled batch back-end: one generated kernel call for the whole batch."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..exceptions import ParameterError
+from ..signals import SUMMARY_SIGNALS, STATISTICS
+from . import build
+from .batch import RunPlan, keep_indices, unique_rows
+from .kernel import COMFORT_METRICS, EXACT, N_FLAGS, FLAG_OUT_OF_RANGE, pad_sections
+from .linear import exact_step_matrices
+
+HISTORY_MEMORY_LIMIT = 8 * 2**30
+"""Largest memory the kept histories may take [bytes]."""
+
+
+def _exact_maps(plan: RunPlan):
+    """(n, 2, 32) exact maps Phi | G for each case's actuator at target(0) and target(1)."""
+    n = plan.n_cases
+    if plan.integrator != EXACT:
+        return np.zeros((n, 2, 32))
+    target = type(plan.damper).target_law
+    coefficients = np.array([[target(0.0, q), target(1.0, q)]
+                             for q in plan.damper_parameters]).reshape(-1)
+    combos, combo_of_level = unique_rows([np.repeat(plan.car_values[:, j], 2)
+                                          for j in range(5)] + [coefficients])
+    phi, gain = exact_step_matrices(*combos.T, plan.dt)
+    packed = np.concatenate([phi, gain], axis=-1).reshape(len(combos), 32)
+    return np.ascontiguousarray(packed[combo_of_level].reshape(n, 2, 32))
+
+
+def road_table(plan: RunPlan):
+    """Samples of the distinct roads of the batch on the time grid, and each case's road."""
+    variants, road_of_case = plan.batch.distinct({"road": plan.road})
+    z = np.array([road.displacement(plan.time) for (road,) in variants])
+    vz = np.array([road.velocity(plan.time) for (road,) in variants])
+    return np.ascontiguousarray(z), np.ascontiguousarray(vz), road_of_case
+
+
+def run(plan: RunPlan):
+    """(histories (n_keep, n, n_samples), summary (n, N_SUMMARY, 3), comfort (n, 3),
+    flags (n, N_FLAGS)) of the batch."""
+    n = plan.n_cases
+    samples = plan.time.size
+    needed = len(plan.keep) * n * samples * 8
+    if needed > HISTORY_MEMORY_LIMIT:
+        raise ParameterError(
+            f"simulate: keeping {len(plan.keep)} signals of {n} cases x {samples} samples "
+            f"needs {needed / 2**30:.1f} GiB; keep fewer with signals=[...] (signals=[] keeps "
+            "only the summary) or simulate fewer cases at a time")
+    road_z, road_v, road_of_case = road_table(plan)
+    histories = np.empty((len(plan.keep), n, samples))
+    summary = np.empty((n, len(SUMMARY_SIGNALS), len(STATISTICS)))
+    flags = np.zeros((n, N_FLAGS), dtype=np.int64)
+    comfort = np.empty((n, len(COMFORT_METRICS)))
+    kernel = build.kernel(type(plan.controller), plan.on_off, type(plan.damper))
+    kernel(plan.integrator, plan.car_values, plan.law_parameters, plan.control,
+           np.array([plan.period_steps, plan.delay_steps], dtype=np.int64), plan.sensing,
+           plan.damper_parameters, plan.tables, plan.table_of_case, plan.levels,
+           plan.time_constant, _exact_maps(plan), road_z, road_v, road_of_case,
+           plan.initial_state, keep_indices(plan.keep), histories, summary, flags,
+           pad_sections(plan.sos), plan.static_load, comfort, plan.dt)
+    return histories, summary, comfort, flags
+
+
+def out_of_range_messages(flags, plan: RunPlan):
+    """Diagnostics of the damper leaving the range of its model (the Hydraulic table)."""
+    counts = flags[:, FLAG_OUT_OF_RANGE]
+    if not np.any(counts > 0):
+        return []
+    worst = int(np.argmax(counts))
+    limit = plan.damper_parameters[worst, 0]
+    return [f"hydraulic damper: the suspension speed left the force table (|v| > {limit:g} "
+            f"m/s) in {int(np.sum(counts > 0))} case(s), worst case {worst} for "
+            f"{100 * counts[worst] / plan.time.size:.2f} % of its samples, where the force was "
+            "extrapolated linearly; raise Hydraulic(max_speed=...)"]

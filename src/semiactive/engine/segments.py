@@ -1,0 +1,198 @@
+"""What the per-case solvers share: the controller of one case and the solve loop.
+
+``CaseControl`` runs the same compiled pieces as the kernel (sensing, the law, hysteresis,
+rate limit) on one case, with the demand acting after the controller's delay.
+``integrate`` is the one event and segment loop of the reference and the compressible solvers:
+scipy ``solve_ivp`` from stop to stop (road breakpoints, control samples, delayed demands, the
+end), with event location on the law's switching function where the law allows it (an on-off
+law with ideal sensing, no delay, no rate limit, no period, and a switching function that does
+not move with its own demand); every other law is sampled on the time grid, as the kernel
+samples it. The actuator state is the fifth state of every per-case solver.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ..control.base import on_off_demand, rate_limited
+from ..control.measurements import DEMAND_DEPENDENT, N_MEASUREMENTS
+from ..control.sensing import N_ESTIMATOR, measure
+from ..exceptions import SimulationError
+from .batch import RunPlan
+
+ACTUATOR = 4
+"""Index of the actuator state in a per-case solver's state vector."""
+MAX_SWITCHES = 100_000
+"""Most switching events in one run before the solver suspects a sliding mode and stops."""
+SWITCH_OFFSET = 1e-300
+"""The switching event fires when the switching function crosses -/+ max(hysteresis,
+SWITCH_OFFSET) in the leaving direction rather than 0: a car at rest (s identically 0) must not
+fire it forever."""
+
+
+class CaseControl:
+    """The controller of case ``case`` of ``plan`` (a scalar copy of each component)."""
+
+    def __init__(self, plan: RunPlan, case: int):
+        controller = plan.controller
+        law = type(controller)
+        damper = type(plan.damper)
+        self.case = case
+        self.p = plan.law_parameters[case]
+        self.q = plan.damper_parameters[case]
+        self.table = plan.tables[plan.table_of_case[case]]
+        self.car = plan.car_values[case]
+        self.levels = plan.levels[case]
+        self.hysteresis, self.max_change = plan.control[case]
+        self.sensing = plan.sensing
+        self.on_off = plan.on_off
+        self.rule = law.switching if self.on_off else law.demand
+        self.target_of = damper.target_law
+        self.time_constant = float(plan.time_constant[case])
+        self.period_steps = plan.period_steps
+        self.delay_steps = plan.delay_steps
+        self.event_located = (self.on_off and controller.period is None and plan.delay_steps == 0
+                              and controller.rate_limit is None and controller.sensing.ideal
+                              and not set(law.reads) & set(DEMAND_DEPENDENT))
+        self.m = np.zeros(N_MEASUREMENTS)
+        self.estimator = np.zeros(N_ESTIMATOR)
+        self.held = 0.0
+        self.started = False
+
+    def target(self, demand):
+        """The actuator target of ``demand``."""
+        return self.target_of(demand, self.q)
+
+    def _measure(self, k, state, z, accelerations, estimator):
+        x, vx, y, vy = state[:4]
+        measure(self.m, estimator, self.sensing, x, vx, y, vy, z, accelerations[0],
+                accelerations[1], self.car, self.levels[0], self.levels[1], self.case, k)
+
+    def sample(self, k, state, z, accelerations):
+        """The controller's output at sample ``k`` of the grid (state, road height [m] and
+        accelerations [m/s^2] at that time), updating its estimator and hold."""
+        self._measure(k, state, z, accelerations, self.estimator)
+        if self.on_off:
+            raw = on_off_demand(self.rule(self.m, self.p), self.held, self.hysteresis)
+        else:
+            raw = self.rule(self.m, self.p)
+        self.held = raw if not self.started else rate_limited(raw, self.held, self.max_change)
+        self.started = True
+        return float(self.held)
+
+    def switching_value(self, state, z):
+        """The law's switching function at ``state`` (ideal sensing; event location only)."""
+        self._measure(0, state, z, (0.0, 0.0), np.zeros(N_ESTIMATOR))
+        return self.rule(self.m, self.p)
+
+    def switching_event(self, demand, road):
+        """Terminal solve_ivp event where the on-off law leaves its current ``demand``."""
+        direction = 1.0 if demand > 0.5 else -1.0
+        offset = max(self.hysteresis, SWITCH_OFFSET)
+
+        def switch(t, s, *args):
+            return self.switching_value(s, float(road.displacement(t))) - direction * offset
+        switch.terminal = True
+        switch.direction = direction
+        return switch
+
+
+def stops(plan: RunPlan, road, control: CaseControl):
+    """(road breakpoints, {sample time: step index}, {application time: sample time}, all stops)
+    of one case on the time grid [s]."""
+    time = plan.time
+    end = float(time[-1])
+    breakpoints = {float(b) for b in road.breakpoints() if 0.0 < b < end}
+    samples, applications = {}, {}
+    if not control.event_located:
+        for k in range(control.period_steps, time.size - 1, control.period_steps):
+            samples[float(time[k])] = k
+            if k + control.delay_steps < time.size - 1:
+                applications[float(time[k + control.delay_steps])] = float(time[k])
+    return breakpoints, samples, applications, sorted(
+        breakpoints | set(samples) | set(applications) | {end})
+
+
+def integrate(plan: RunPlan, road, control: CaseControl, rhs, state, *, method, rtol, atol,
+              jac=None, extra_events=(), on_extra_event=None, on_segment=None):
+    """Integrate one case from stop to stop; returns the (t0, dense solution, demand) segments.
+
+    rhs(t, s, demand) : the state derivative; state : the initial state, actuator at index 4
+    extra_events : further terminal events (solve_ivp convention); on_extra_event(sol, t) is
+        called when one fires (it raises to end the run); on_segment(sol) after every solve
+    """
+    c2, m2 = plan.car_values[control.case, 4], plan.car_values[control.case, 1]
+    breakpoints, samples, applications, all_stops = stops(plan, road, control)
+
+    def accelerations(t, s, demand):
+        derivative = rhs(t, s, demand)
+        return derivative[1], derivative[3]
+
+    state = np.array(state, dtype=float)
+    z0 = float(road.displacement(0.0))
+    state[ACTUATOR] = control.target(1.0)  # the first sample measures with the firm setting
+    if control.event_located:
+        demand = 1.0 if control.switching_value(state, z0) < 0.0 else 0.0
+        control.held = demand
+    else:
+        demand = control.sample(0, state, z0, accelerations(0.0, state, 1.0))
+    state[ACTUATOR] = control.target(demand)
+    pending = {}
+    segments = []
+    t0 = 0.0
+    for stop in all_stops:
+        while t0 < stop:
+            events = list(extra_events)
+            if control.event_located:
+                events.append(control.switching_event(demand, road))
+            options = {} if jac is None else {"jac": jac}
+            sol = solve_ivp(rhs, (t0, stop), state, method=method, rtol=rtol, atol=atol,
+                            dense_output=True, events=events or None, args=(demand,),
+                            **options)
+            if not sol.success:
+                raise SimulationError(
+                    f"{method} solver failed at t={sol.t[-1]:.6g} s: {sol.message}; check the "
+                    "parameters or use method='fast'")
+            segments.append((t0, sol.sol, demand))
+            if on_segment is not None:
+                on_segment(sol)
+            state = sol.y[:, -1].copy()
+            t0 = float(sol.t[-1])
+            if sol.status == 1:
+                if any(sol.t_events[j].size for j in range(len(extra_events))):
+                    on_extra_event(sol, t0)
+                demand = 1.0 - demand
+                if control.time_constant == 0.0:
+                    state[ACTUATOR] = control.target(demand)
+            if len(segments) > MAX_SWITCHES:
+                raise SimulationError(
+                    f"the {type(plan.controller).__name__} law switched more than "
+                    f"{MAX_SWITCHES} times by t={t0:.4g} s (a sliding mode?); give the "
+                    "controller a period or use method='fast'")
+        if stop in breakpoints:
+            jump = road.displacement(stop) - road.displacement(np.nextafter(stop, -np.inf))
+            state[3] += c2 * jump / m2
+        if stop in samples:
+            pending[stop] = control.sample(samples[stop], state, float(road.displacement(stop)),
+                                           accelerations(stop, state, demand))
+        if stop in applications:
+            demand = pending.pop(applications[stop])
+            if control.time_constant == 0.0:
+                state[ACTUATOR] = control.target(demand)
+    return segments
+
+
+def evaluate_segments(segments, time, n_states):
+    """States (n_states, n) and demand (n,) at ``time`` from (t0, dense, demand) segments; a
+    sample on a segment boundary belongs to the later segment."""
+    states = np.empty((n_states, time.size))
+    demand = np.empty(time.size)
+    starts = np.array([segment[0] for segment in segments])
+    which = np.searchsorted(starts, time, side="right") - 1
+    for j, (_, dense, d) in enumerate(segments):
+        mask = which == j
+        if mask.any():
+            states[:, mask] = dense(time[mask])[:n_states]
+            demand[mask] = d
+    return states, demand
