@@ -107,7 +107,7 @@ def test_engine_agrees_with_the_reference_solver(car, name, road_name):
         law, damper = sa.control.ActiveLQR(), sa.dampers.Active(max_force=3000.0)
     else:
         law, damper = SEMI_ACTIVE[name], sa.dampers.Continuous(C_MIN, C_MAX)
-    if not law.on_off or not law.sensing.ideal or set(type(law).reads) & {"body_acceleration"}:
+    if not type(law).locatable:
         law = dataclasses.replace(law, period=2e-3)  # sampled: the reference samples alike
     road = sa.roads.Chirp(end_frequency=2.5) if road_name == "chirp" else iso_road()
     fast, ref = _engine_and_reference(car, damper, law, road, 5e-4)

@@ -18,15 +18,57 @@ def run(car, law, damper=DAMPER, **options):
     return sa.simulate(car, damper, law, ROAD, **options)
 
 
-def test_noise_free_production_sensing_tracks_the_true_body_velocity(car):
-    sensing = sa.control.Sensing(mode="production", integration_cutoff=0.05)
-    ideal = run(car, sa.control.Skyhook())
-    sensed = run(car, sa.control.Skyhook(sensing=sensing))
-    # the leaky integral of the accelerometer misses only the slow drift of the body
-    assert sensed.summary["body_acceleration_rms"][0] == pytest.approx(
-        ideal.summary["body_acceleration_rms"][0], rel=0.03)
-    agreement = np.mean(sensed["damping_demand"] == ideal["damping_demand"])
-    assert agreement > 0.9
+def test_the_estimator_recovers_the_velocities_of_a_harmonic_motion():
+    """Body at 1.5 Hz, wheel at 11 Hz: the ECU's estimates from a noise-free ride-height
+    sensor and accelerometers follow the true velocities after the filters settle."""
+    from semiactive.control.measurements import (
+        BODY_VELOCITY, DEFLECTION_VELOCITY, TYRE_DEFLECTION, WHEEL_VELOCITY)
+    from semiactive.control.sensing import N_ESTIMATOR, measure
+
+    period = 1e-3
+    sensing = sa.control.Sensing(mode="production", integration_cutoff=0.05,
+                                 derivative_cutoff=100.0).vector(period)
+    car = np.array([350.0, 30.0, 35373.0, 250000.0, 50.0])
+    t = np.arange(40000) * period
+    wb, ww = 2 * np.pi * 1.5, 2 * np.pi * 11.0
+    x, vx, ax = 0.02 * np.sin(wb * t), 0.02 * wb * np.cos(wb * t), -0.02 * wb**2 * np.sin(wb * t)
+    y, vy, ay = 0.005 * np.sin(ww * t), 0.005 * ww * np.cos(ww * t), -0.005 * ww**2 * np.sin(ww * t)
+    m, estimator = np.zeros(9), np.zeros(N_ESTIMATOR)
+    estimates = np.empty((t.size, 3))
+    for k in range(t.size):
+        measure(m, estimator, sensing, x[k], vx[k], y[k], vy[k], 0.0, ax[k], ay[k], car, 0.0,
+                1.0, 0, k)
+        estimates[k] = m[BODY_VELOCITY], m[WHEEL_VELOCITY], m[DEFLECTION_VELOCITY]
+    settled = t > 30.0  # the leaky integral forgets its start in 1 / (2 pi f_i) = 3.2 s
+    # the steady-state response of each discrete filter (its z-transform at e^{j w T})
+    # predicts the estimation error of each harmonic exactly
+    lag = lambda w: np.exp(-1j * w * period)  # noqa: E731
+    d, g = sensing[6], sensing[7]
+    b = sensing[5]
+    integral = lambda w: g / (1 - d * lag(w)) * (1j * w)  # noqa: E731
+    derivative = lambda w: (1 - b) * (1 - lag(w)) / period / (1 - b * lag(w)) / (1j * w)  # noqa
+    cases = ((vx, [(0.02 * wb, wb, integral)]), (vy, [(0.005 * ww, ww, integral)]),
+             (vx - vy, [(0.02 * wb, wb, derivative), (-0.005 * ww, ww, derivative)]))
+    for j, (true, harmonics) in enumerate(cases):
+        error = estimates[settled, j] - true[settled]
+        predicted = np.sqrt(sum(abs(a * (h(w) - 1)) ** 2 / 2 for a, w, h in harmonics))
+        assert np.sqrt(np.mean(error**2)) == pytest.approx(predicted, rel=0.05), j
+        assert predicted < 0.15 * np.sqrt(np.mean(true[settled] ** 2))
+    tyre = -(350.0 * ax + 30.0 * ay) / 250000.0
+    measure(m, estimator, sensing, x[-1], vx[-1], y[-1], vy[-1], 0.0, ax[-1], ay[-1], car, 0.0,
+            1.0, 0, t.size)
+    assert m[TYRE_DEFLECTION] == pytest.approx(tyre[-1])
+
+
+def test_better_estimation_filters_bring_production_sensing_towards_ideal(car):
+    ideal = run(car, sa.control.Skyhook()).summary["body_acceleration_rms"][0]
+    gaps = []
+    for derivative, integration in ((30.0, 0.2), (300.0, 0.02)):
+        sensing = sa.control.Sensing(mode="production", derivative_cutoff=derivative,
+                                     integration_cutoff=integration)
+        sensed = run(car, sa.control.Skyhook(sensing=sensing))
+        gaps.append(abs(sensed.summary["body_acceleration_rms"][0] / ideal - 1.0))
+    assert gaps[1] < gaps[0] and gaps[1] < 0.02
 
 
 def test_sensor_noise_is_seeded_and_identical_in_the_engine_and_the_reference(car):

@@ -7,8 +7,15 @@ A law is one frozen dataclass whose class carries its compiled rule:
   the firm setting (demand 1) where it is < 0 and the soft one (demand 0) where it is > 0;
 - ``demand(m, p) -> [0, 1]`` for a continuous law (0 = softest, 1 = firmest);
 - ``parameters(car)``: the vector ``p`` for one case (scalar fields, one ``QuarterCar``);
-- ``reads``: the measurements it uses (documentation, and whether the reference solver can
-  locate its switching events: see ``measurements.DEMAND_DEPENDENT``).
+- ``reads``: the measurements it uses (documentation and listings);
+- ``locatable``: True when the reference solver may switch it in continuous time at the zeros
+  of its switching function. That needs a surface the state crosses rather than slides on:
+  on the zero set, ds/dt must not depend on the demand. The seed's s = z_def v_def has it (at
+  v_def = 0 the damper force is 0 whatever the coefficient); skyhook's s = -v_s v_def does not
+  (at v_s = 0, ds/dt = -a_s v_def and a_s carries -c v_def / m1: soft drives s back below 0,
+  firm above it, a sliding mode in which an on-off damper chatters at the control rate), nor
+  groundhook's, nor a law that reads the acceleration the damper changes. Laws that are not
+  locatable are sampled on the time grid by the reference solver, as the engine samples them.
 
 The compiled engine, the reference solver and the compressible solver all call these same
 functions; nothing else in the package knows which laws exist. The damper turns the demand into
@@ -55,6 +62,7 @@ class Controller:
     switching: ClassVar = None
     demand: ClassVar = None
     reads: ClassVar[tuple[str, ...]] = ()
+    locatable: ClassVar[bool] = False
     switching_unit: ClassVar[str] = "-"
     citation: ClassVar[str] = ""
     active: ClassVar[bool] = False
@@ -71,7 +79,7 @@ class Controller:
             fix="give the computation delay in seconds, 0 for none")))
         object.__setattr__(self, "hysteresis", _scalar(name, "hysteresis", check_number(
             name, "hysteresis", self.hysteresis, "non_negative", self.switching_unit)))
-        if self.hysteresis > 0.0 and self.switching is None:
+        if self.hysteresis > 0.0 and not self.on_off:
             raise ParameterError(
                 f"{name}: `hysteresis`={self.hysteresis!r} needs an on-off law (one with a "
                 "switching function); use `rate_limit` to soften a continuous law")

@@ -39,12 +39,6 @@ N_MEASUREMENTS = len(MEASUREMENTS)
 (DEFLECTION, DEFLECTION_VELOCITY, BODY_VELOCITY, BODY_ACCELERATION, WHEEL_VELOCITY,
  WHEEL_ACCELERATION, TYRE_DEFLECTION, SOFT_LEVEL, FIRM_LEVEL) = range(N_MEASUREMENTS)
 
-DEMAND_DEPENDENT = ("body_acceleration", "wheel_acceleration")
-"""Measurements that change the moment the damper does: a law reading them cannot be
-event-located (its switching surface moves with its own demand), the reference solver samples
-it instead."""
-
-
 @numba.njit(inline="always")
 def coefficient_demand(coefficient, m):
     """Demand in [0, 1] that asks the damper for ``coefficient`` [N s/m]: 0 at or below its

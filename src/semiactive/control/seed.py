@@ -46,6 +46,7 @@ class SignSwitching(Controller):
 
     switching: ClassVar = staticmethod(_sign_switching)
     reads: ClassVar[tuple[str, ...]] = ("suspension_deflection", "suspension_velocity")
+    locatable: ClassVar[bool] = True
     switching_unit: ClassVar[str] = "m^2/s"
     citation: ClassVar[str] = ("Goszczak et al. 2020, doi:10.21595/jve.2020.20578; "
                                "Rakheja & Sankar 1985, J. Vib. Acoust. Stress Reliab. Des. 107(4)")

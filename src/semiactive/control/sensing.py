@@ -7,9 +7,11 @@ sensors) with the estimation an ECU runs at its control period T:
 
 - suspension velocity: the filtered derivative of the ride-height reading d,
   v_k = b v_(k-1) + (1 - b) (d_k - d_(k-1)) / T, b = exp(-2 pi f_d T) (``derivative_cutoff`` f_d);
-- body and wheel velocity: the leaky (high-passed) integral of the accelerometer, the exact
-  zero-order-hold solution of v' = a - 2 pi f_i v over one period (``integration_cutoff`` f_i,
-  which removes the drift a pure integral of a noisy, biased accelerometer has);
+- body and wheel velocity: the leaky (high-passed) integral of the accelerometer,
+  v_k = e^(-w_i T) v_(k-1) + (1 - e^(-w_i T)) / w_i a_k, the zero-order-hold solution of
+  v' = a - w_i v over one period driven by the newest reading (w_i = 2 pi f_i,
+  ``integration_cutoff`` f_i, which removes the drift a pure integral of a noisy, biased
+  accelerometer has);
 - tyre deflection: -(m1 a_body + m2 a_wheel) / k2 from the two accelerometers (the tyre force
   carries both masses; the tyre damping c2 is neglected);
 - seeded white noise on each sensor (standard deviations below), reproducible per case and

@@ -5,9 +5,8 @@ rate limit) on one case, with the demand acting after the controller's delay.
 ``integrate`` is the one event and segment loop of the reference and the compressible solvers:
 scipy ``solve_ivp`` from stop to stop (road breakpoints, control samples, delayed demands, the
 end), with event location on the law's switching function where the law allows it (an on-off
-law with ideal sensing, no delay, no rate limit, no period, and a switching function that does
-not move with its own demand); every other law is sampled on the time grid, as the kernel
-samples it. The actuator state is the fifth state of every per-case solver.
+law that is ``locatable``, see ``control.base``, with ideal sensing, no delay, no rate limit
+and no period); every other law is sampled on the time grid, as the kernel samples it. The actuator state is the fifth state of every per-case solver.
 """
 
 from __future__ import annotations
@@ -16,7 +15,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..control.base import on_off_demand, rate_limited
-from ..control.measurements import DEMAND_DEPENDENT, N_MEASUREMENTS
+from ..control.measurements import N_MEASUREMENTS
 from ..control.sensing import N_ESTIMATOR, measure
 from ..exceptions import SimulationError
 from .batch import RunPlan
@@ -52,9 +51,9 @@ class CaseControl:
         self.time_constant = float(plan.time_constant[case])
         self.period_steps = plan.period_steps
         self.delay_steps = plan.delay_steps
-        self.event_located = (self.on_off and controller.period is None and plan.delay_steps == 0
-                              and controller.rate_limit is None and controller.sensing.ideal
-                              and not set(law.reads) & set(DEMAND_DEPENDENT))
+        self.event_located = (self.on_off and law.locatable and controller.period is None
+                              and plan.delay_steps == 0 and controller.rate_limit is None
+                              and controller.sensing.ideal)
         self.m = np.zeros(N_MEASUREMENTS)
         self.estimator = np.zeros(N_ESTIMATOR)
         self.held = 0.0
