@@ -44,15 +44,28 @@ def fingerprint(cls) -> str:
     return hashlib.sha256(text).hexdigest()[:16]
 
 
-def _header(law_class, on_off, damper_class):
+REGISTRY: dict[str, type] = {}
+"""Classes that cannot be imported by name (defined inside a function or by exec), by key."""
+
+
+def _import_line(cls, alias, key):
+    """The line binding ``alias`` to ``cls`` in a generated module."""
+    module = sys.modules.get(cls.__module__)
+    if module is not None and getattr(module, cls.__qualname__, None) is cls:
+        return f"from {cls.__module__} import {cls.__qualname__} as {alias}"
+    REGISTRY[key] = cls
+    return f"from semiactive.engine.build import REGISTRY as _REGISTRY\n{alias} = _REGISTRY[{key!r}]"
+
+
+def _header(law_class, on_off, damper_class, key):
     law = f"{law_class.__module__}:{law_class.__qualname__}"
     damper = f"{damper_class.__module__}:{damper_class.__qualname__}"
     lines = [
         f"# generated for the law {law} ({'on-off' if on_off else 'continuous'}) and the "
         f"damper {damper}",
         f"# sources: law {fingerprint(law_class)}, damper {fingerprint(damper_class)}",
-        f"from {law_class.__module__} import {law_class.__qualname__} as _Law",
-        f"from {damper_class.__module__} import {damper_class.__qualname__} as _Damper",
+        *_import_line(law_class, "_Law", f"{key}:law").split("\n"),
+        *_import_line(damper_class, "_Damper", f"{key}:damper").split("\n"),
         "law_switching = _Law.switching if _Law.switching is not None else _Law.demand",
         "law_demand = _Law.demand if _Law.demand is not None else _Law.switching",
         f"LAW_ON_OFF = {bool(on_off)}",
@@ -74,10 +87,11 @@ def _signal_lines():
     return [f"values[{index}] = {SIGNALS[name][2]}" for name, index in SIGNAL_INDEX.items()]
 
 
-def source(law_class, on_off, damper_class) -> str:
-    """Python source of the kernel module for this pair."""
+def source(law_class, on_off, damper_class, key="") -> str:
+    """Python source of the kernel module for this pair (``key`` names it in ``REGISTRY``
+    when a class cannot be imported by name)."""
     text = _TEMPLATE.read_text()
-    blocks = {"header": _header(law_class, on_off, damper_class),
+    blocks = {"header": _header(law_class, on_off, damper_class, key),
               "summary": _summary_lines(), "signals": _signal_lines()}
 
     def replace(match):
@@ -87,7 +101,10 @@ def source(law_class, on_off, damper_class) -> str:
 
 
 def _identifier(cls):
-    return re.sub(r"\W", "_", f"{cls.__module__}_{cls.__qualname__}")
+    name = re.sub(r"\W", "_", f"{cls.__module__}_{cls.__qualname__}")
+    if len(name) > 80:  # keep file names short
+        name = name[-60:] + hashlib.sha256(name.encode()).hexdigest()[:8]
+    return name
 
 
 @functools.lru_cache(maxsize=None)
@@ -98,7 +115,7 @@ def kernel(law_class, on_off, damper_class):
     directory = _compiled.CACHE_DIR / "kernels"
     directory.mkdir(parents=True, exist_ok=True)
     path = directory / f"{name}.py"
-    text = source(law_class, on_off, damper_class)
+    text = source(law_class, on_off, damper_class, name)
     if not path.exists() or path.read_text() != text:
         handle, temporary = tempfile.mkstemp(dir=directory, suffix=".tmp")
         with os.fdopen(handle, "w") as stream:

@@ -1,0 +1,81 @@
+"""The compiled code is keyed on everything it compiles: an edit of a law, of the hydraulic
+table lookup the kernel inlines from another file, or of the summary table is seen by the
+next process (on a copy of the package, with its own cache directory)."""
+
+import json
+import pathlib
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+import semiactive
+
+PACKAGE = pathlib.Path(semiactive.__file__).resolve().parent
+
+SCRIPT = r"""
+import json, sys
+import numpy as np
+import semiactive as sa
+car = sa.parameter_set("goszczak2020")
+road = sa.roads.Chirp(end_frequency=1.5)
+seed = sa.simulate(car, sa.dampers.TwoState(22.0, 2200.0), sa.control.SignSwitching(), road,
+                   dt=1e-3, signals=["wheel_acceleration"])
+hydraulic = sa.simulate(car, sa.dampers.Hydraulic(critical_flow_number=1e6),
+                        sa.control.Passive(), road, dt=1e-3, signals=[])
+print(json.dumps({
+    "package": sa.__file__,
+    "seed": float(seed.summary["body_acceleration_rms"][0]),
+    "hydraulic": float(hydraulic.summary["body_acceleration_rms"][0]),
+    "keys": sorted(seed.summary),
+    "wheel_rms": float(np.sqrt(np.mean(seed["wheel_acceleration"] ** 2))),
+    "wheel_summary": float(seed.summary["wheel_acceleration_rms"][0])
+    if "wheel_acceleration_rms" in seed.summary else None}))
+"""
+
+
+def _run(root, cache):
+    completed = subprocess.run(
+        [sys.executable, "-c", SCRIPT], capture_output=True, text=True, check=True,
+        env={"PYTHONPATH": str(root), "SEMIACTIVE_CACHE_DIR": str(cache), "PATH": "/usr/bin"})
+    return json.loads(completed.stdout.strip().splitlines()[-1])
+
+
+def _edit(path, old, new):
+    text = path.read_text()
+    assert old in text, f"{old!r} not in {path.name}: update this test with the code"
+    path.write_text(text.replace(old, new))
+
+
+def test_every_edit_is_seen_by_the_next_run(tmp_path):
+    root = tmp_path / "src"
+    shutil.copytree(PACKAGE, root / "semiactive",
+                    ignore=shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc"))
+    copy = root / "semiactive"
+    cache = tmp_path / "cache"
+    before = _run(root, cache)
+    assert before["package"].startswith(str(root))
+    assert before["wheel_summary"] is None
+    again = _run(root, cache)  # warm cache: the same numbers
+    assert again == before
+
+    # a law: the seed's switching function with its sign flipped
+    _edit(copy / "control" / "seed.py", "return m[DEFLECTION] * m[DEFLECTION_VELOCITY]",
+          "return -m[DEFLECTION] * m[DEFLECTION_VELOCITY]")
+    flipped = _run(root, cache)
+    assert flipped["seed"] != pytest.approx(before["seed"], rel=1e-3)
+    assert flipped["hydraulic"] == before["hydraulic"]
+
+    # a function the kernel inlines from another file: the hydraulic table lookup
+    _edit(copy / "hydraulics.py", "    return ((1.0 - s) * ((1.0 - t) * table[i, j]",
+          "    return 2.0 * ((1.0 - s) * ((1.0 - t) * table[i, j]")
+    doubled = _run(root, cache)
+    assert doubled["hydraulic"] != pytest.approx(before["hydraulic"], rel=1e-3)
+
+    # a new summary metric: one entry in the table
+    _edit(copy / "signals.py", '    "damper_power": ("mean", "peak"),\n',
+          '    "damper_power": ("mean", "peak"),\n    "wheel_acceleration": ("rms", "peak"),\n')
+    extended = _run(root, cache)
+    assert "wheel_acceleration_rms" in extended["keys"]
+    assert extended["wheel_summary"] == pytest.approx(extended["wheel_rms"], rel=1e-12)

@@ -1,0 +1,54 @@
+"""The worked examples of docs/engine.md, 'Extending', run as written: a new law and a new
+damper in user code, each one class, run by the engine and the reference solver."""
+
+import pathlib
+import re
+
+import numpy as np
+import pytest
+
+import semiactive as sa
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+def _examples():
+    text = (ROOT / "docs" / "engine.md").read_text()
+    section = text.split("## Extending", 1)[1].split("\n## ", 1)[0]
+    return re.findall(r"```python\n(.*?)```", section, re.S)
+
+
+def test_the_page_has_the_law_and_the_damper_example():
+    assert len(_examples()) == 2
+
+
+def test_a_new_law_is_one_class(capsys):
+    namespace = {"__name__": "extending_law"}
+    exec(_examples()[0], namespace)
+    result = namespace["result"]
+    demand = result["damping_demand"]
+    deflection = result["suspension_deflection"]
+    thresholds = np.array([0.01, 0.02, 0.04])
+    # the law reads the deflection at the start of each step: firm exactly beyond the threshold
+    beyond = np.abs(deflection) > thresholds[:, None]
+    assert np.array_equal(demand == 1.0, beyond)
+    assert beyond[0].any() and not beyond[2].all()
+    law = namespace["EndStop"](threshold=0.02)
+    car, bump = namespace["car"], namespace["bump"]
+    damper = sa.dampers.TwoState(c_min=300.0, c_max=3000.0)
+    fast = sa.simulate(car, damper, law, bump, duration=2.0, signals=[])
+    ref = sa.simulate(car, damper, law, bump, duration=2.0, signals=[], method="reference")
+    assert fast.summary["body_acceleration_rms"][0] == pytest.approx(
+        ref.summary["body_acceleration_rms"][0], rel=5e-3)
+
+
+def test_a_new_damper_is_one_class():
+    namespace = {"__name__": "extending_damper"}
+    exec(_examples()[1], namespace)
+    symmetric, linear = namespace["symmetric"], namespace["linear"]
+    assert symmetric.summary["body_acceleration_rms"][0] == pytest.approx(
+        linear.summary["body_acceleration_rms"][0], rel=1e-6)
+    force = namespace["asymmetric"]["damper_force"][0]
+    assert force.min() < 0.0 < force.max()
+    # harder in rebound: the force resisting extension is larger on average
+    assert abs(force[force < 0].mean()) > abs(force[force > 0].mean())
