@@ -7,23 +7,8 @@ this file to print it. No assertions: read the numbers.
 
 from __future__ import annotations
 
-import time
-
+from common import timed
 from semiactive.studies import ride
-
-
-def _best_time(function, repeats=3):
-    """Best wall-clock time of ``function()`` over ``repeats`` runs after one warm-up [s],
-    and the warm-up's time (compilation or cache load included) [s]."""
-    start = time.perf_counter()
-    function()
-    first = time.perf_counter() - start
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return min(times), first
 
 
 def bench(settings: ride.RideSettings | None = None, repeats: int = 3) -> dict:
@@ -38,7 +23,7 @@ def bench(settings: ride.RideSettings | None = None, repeats: int = 3) -> dict:
     def run():
         sweeps.append(ride.run_gamt_sweep(settings))
 
-    wall, first = _best_time(run, repeats)
+    wall, first = timed(run, repeats)
     sweep = sweeps[-1]
     cases = sweep.a_w.size
     steps = round(settings.duration / settings.dt)

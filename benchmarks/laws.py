@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 import legacy_kernel
+from common import best_time
 import semiactive as sa
 from semiactive.engine.kernel import pad_sections
 from semiactive.engine.linear import exact_step_matrices
@@ -16,17 +17,6 @@ DT = 1e-3
 DURATION = 10.0
 N_CASES = 10_000
 N_LAW_CASES = 2_000
-
-
-def _best(function, repeats=3):
-    import time
-    function()
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def _legacy_inputs(car, c_max):
@@ -57,9 +47,9 @@ def bench_contract():
     car = sa.parameter_set("goszczak2020")
     c_max = np.linspace(1500.0, 3000.0, N_CASES)
     inputs = _legacy_inputs(car, c_max)
-    legacy = _best(lambda: legacy_kernel.run_batch(**inputs))
+    legacy = best_time(lambda: legacy_kernel.run_batch(**inputs))
     damper = sa.dampers.TwoState(c_min=22.0, c_max=c_max)
-    engine = _best(lambda: sa.simulate(car, damper, sa.control.SignSwitching(), sa.roads.Chirp(),
+    engine = best_time(lambda: sa.simulate(car, damper, sa.control.SignSwitching(), sa.roads.Chirp(),
                                        duration=DURATION, dt=DT, signals=[]))
     new = sa.simulate(car, sa.dampers.TwoState(22.0, 2200.0), sa.control.SignSwitching(),
                       sa.roads.Chirp(), duration=DURATION, dt=DT, signals=[])
@@ -103,13 +93,13 @@ def bench_laws():
                    "to the seed's law on the same damper (1 = as fast)"}
     for damper in (sa.dampers.TwoState(100.0, c_max), sa.dampers.Continuous(100.0, c_max)):
         label = type(damper).__name__
-        seconds = {name: _best(lambda law=law: sa.simulate(car, damper, law, road, dt=DT,
+        seconds = {name: best_time(lambda law=law: sa.simulate(car, damper, law, road, dt=DT,
                                                            signals=[]), repeats=2)
                    for name, law in LAWS.items()}
         out[f"{label}: SignSwitching case_steps_per_second"] = steps / seconds["SignSwitching"]
         for name, value in seconds.items():
             out[f"{label}: {name}"] = seconds["SignSwitching"] / value
-    active = _best(lambda: sa.simulate(car, sa.dampers.Active(max_force=np.linspace(
+    active = best_time(lambda: sa.simulate(car, sa.dampers.Active(max_force=np.linspace(
         2e3, 8e3, N_LAW_CASES)), sa.control.ActiveLQR(), road, dt=DT, signals=[]), repeats=2)
     out["Active: ActiveLQR case_steps_per_second"] = steps / active
     return out

@@ -7,29 +7,18 @@ from __future__ import annotations
 import json
 import pathlib
 import platform
-import time
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 import semiactive as sa
+from common import best_time
 from gamt_sweep import bench as bench_gamt_sweep
 from laws import bench_contract, bench_laws
 
 DT = 1e-3
 DURATION = 10.0
 N_CASES = 10_000
-
-
-def best_time(function, repeats=3):
-    """Best wall-clock time of ``function()`` over ``repeats`` runs [s] (after one warm-up)."""
-    function()
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def typical_script_case(car, c_min, c_max, road):

@@ -29,7 +29,8 @@ SEMI_ACTIVE = {
 LARGE_GAIN = {  # continuous form with its gain made large -> its on-off form
     "skyhook": (sa.control.Skyhook(gain=1e12), sa.control.Skyhook()),
     "groundhook": (sa.control.Groundhook(gain=1e12), sa.control.Groundhook()),
-    "hybrid": (sa.control.HybridHook(alpha=0.3, gain=1e12), sa.control.HybridHook(alpha=0.3)),
+    "hybrid_sky": (sa.control.HybridHook(alpha=1.0, gain=1e12), sa.control.Skyhook()),
+    "hybrid_ground": (sa.control.HybridHook(alpha=0.0, gain=1e12), sa.control.Groundhook()),
     "power_driven": (sa.control.PowerDriven(stiffness=1e12), sa.control.SignSwitching()),
 }
 
@@ -77,6 +78,14 @@ def test_continuous_law_with_a_large_gain_is_its_on_off_form(car, name):
     assert np.mean(a["damping_demand"] == b["damping_demand"]) > 0.999
     assert a.summary["body_acceleration_rms"][0] == pytest.approx(
         b.summary["body_acceleration_rms"][0], rel=1e-4)
+
+
+def test_hybrid_hook_has_no_on_off_form(car):
+    """v_def^2 = v_s v_def - v_us v_def: one of the two terms is always dissipative, so
+    "firm wherever the hybrid force is dissipative" would be the firm passive damper."""
+    assert not sa.control.HybridHook().on_off
+    with pytest.raises(ParameterError, match="`hysteresis`"):
+        sa.control.HybridHook(hysteresis=0.1)
 
 
 def test_clipped_lqr_gains_solve_the_riccati_equation_and_give_the_optimal_cost(car):

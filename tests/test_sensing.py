@@ -33,11 +33,11 @@ def test_the_estimator_recovers_the_velocities_of_a_harmonic_motion():
     wb, ww = 2 * np.pi * 1.5, 2 * np.pi * 11.0
     x, vx, ax = 0.02 * np.sin(wb * t), 0.02 * wb * np.cos(wb * t), -0.02 * wb**2 * np.sin(wb * t)
     y, vy, ay = 0.005 * np.sin(ww * t), 0.005 * ww * np.cos(ww * t), -0.005 * ww**2 * np.sin(ww * t)
-    m, estimator = np.zeros(9), np.zeros(N_ESTIMATOR)
+    estimator = np.zeros(N_ESTIMATOR)
     estimates = np.empty((t.size, 3))
     for k in range(t.size):
-        measure(m, estimator, sensing, x[k], vx[k], y[k], vy[k], 0.0, ax[k], ay[k], car, 0.0,
-                1.0, 0, k)
+        m = measure(estimator, sensing, x[k], vx[k], y[k], vy[k], 0.0, ax[k], ay[k],
+                    *car[[0, 1, 3]], 0.0, 1.0, 0, k)
         estimates[k] = m[BODY_VELOCITY], m[WHEEL_VELOCITY], m[DEFLECTION_VELOCITY]
     settled = t > 30.0  # the leaky integral forgets its start in 1 / (2 pi f_i) = 3.2 s
     # the steady-state response of each discrete filter (its z-transform at e^{j w T})
@@ -55,8 +55,8 @@ def test_the_estimator_recovers_the_velocities_of_a_harmonic_motion():
         assert np.sqrt(np.mean(error**2)) == pytest.approx(predicted, rel=0.05), j
         assert predicted < 0.15 * np.sqrt(np.mean(true[settled] ** 2))
     tyre = -(350.0 * ax + 30.0 * ay) / 250000.0
-    measure(m, estimator, sensing, x[-1], vx[-1], y[-1], vy[-1], 0.0, ax[-1], ay[-1], car, 0.0,
-            1.0, 0, t.size)
+    m = measure(estimator, sensing, x[-1], vx[-1], y[-1], vy[-1], 0.0, ax[-1], ay[-1],
+                *car[[0, 1, 3]], 0.0, 1.0, 0, t.size)
     assert m[TYRE_DEFLECTION] == pytest.approx(tyre[-1])
 
 

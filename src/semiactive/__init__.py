@@ -8,12 +8,15 @@
 
 __version__ = "0.1.0"
 
-from . import chambers, control, dampers, hydraulics, indicators, iso8608, metrics, roads
-from .exceptions import IncompatibleComponentsError, ParameterError, SimulationError
-from .parameter_sets import parameter_set, parameter_sets
-from .result import Result
-from .simulate import simulate
-from .vehicle import QuarterCar, damping_for_gamt, gamt
+from ._compiled import keyed_numba_cache
+
+with keyed_numba_cache():  # every numba cache of the package is keyed on its whole source
+    from . import chambers, control, dampers, hydraulics, indicators, iso8608, metrics, roads
+    from .exceptions import IncompatibleComponentsError, ParameterError, SimulationError
+    from .parameter_sets import parameter_set, parameter_sets
+    from .result import Result
+    from .simulate import simulate
+    from .vehicle import QuarterCar, damping_for_gamt, gamt
 
 __all__ = [
     "QuarterCar", "parameter_set", "parameter_sets", "gamt", "damping_for_gamt", "simulate",

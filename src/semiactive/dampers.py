@@ -89,6 +89,12 @@ class Damper:
         """The 2-D table the compiled force reads (a placeholder for dampers without one)."""
         return _NO_TABLE
 
+    def out_of_range_message(self, q, n_cases, worst, share):
+        """Diagnostic when ``out_of_range_law`` flagged samples: in ``n_cases`` cases, worst
+        case ``worst`` (its vector ``q``) for the fraction ``share`` of its samples [-]."""
+        return (f"{type(self).__name__} damper: left the range of its model in {n_cases} "
+                f"case(s), worst case {worst} for {100 * share:.2f} % of its samples")
+
     @property
     def exact_levels(self) -> bool:
         """True when the exact integrator applies: a force -a v with the actuator at one of
@@ -438,3 +444,9 @@ class Hydraulic(Damper):
 
     def lookup_table(self):
         return self.table()
+
+    def out_of_range_message(self, q, n_cases, worst, share):
+        return (f"hydraulic damper: the suspension speed left the force table (|v| > "
+                f"{q[_MAX_SPEED]:g} m/s) in {n_cases} case(s), worst case {worst} for "
+                f"{100 * share:.2f} % of its samples, where the force was extrapolated "
+                "linearly; raise Hydraulic(max_speed=...)")

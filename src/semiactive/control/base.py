@@ -7,7 +7,8 @@ A law is one frozen dataclass whose class carries its compiled rule:
   the firm setting (demand 1) where it is < 0 and the soft one (demand 0) where it is > 0;
 - ``demand(m, p) -> [0, 1]`` for a continuous law (0 = softest, 1 = firmest);
 - ``parameters(car)``: the vector ``p`` for one case (scalar fields, one ``QuarterCar``);
-- ``reads``: the measurements it uses (documentation and listings);
+- ``reads``: the measurements it uses (listings, and the kernel computes the accelerations at
+  a control sample only for a law that reads one; an empty tuple means it may read all);
 - ``locatable``: True when the reference solver may switch it in continuous time at the zeros
   of its switching function. That needs a surface the state crosses rather than slides on:
   on the zero set, ds/dt must not depend on the demand. The seed's s = z_def v_def has it (at

@@ -12,10 +12,13 @@ force F with F v_def <= 0.
   continuous c = -c_gnd v_us / v_def.
 - Hybrid (Goncalves & Ahmadian 2003): c = G [alpha sigma_sky + (1 - alpha) sigma_gnd] / v_def
   with sigma_sky = v_s where v_s v_def > 0 (else 0) and sigma_gnd = -v_us where v_us v_def < 0
-  (else 0); alpha = 1 is skyhook, alpha = 0 groundhook. On-off: firm wherever that force is
-  non-zero and dissipative.
+  (else 0); alpha = 1 is skyhook, alpha = 0 groundhook. It has no on-off form: since
+  v_def = v_s - v_us, v_def^2 = v_s v_def - v_us v_def > 0 wherever the damper moves, so one of
+  the two terms is always active, and "firm wherever the hybrid force is dissipative" is the
+  passive firm damper for any 0 < alpha < 1. Without a ``gain``, G is the damper's firm level.
 
-With its gain made large each continuous form is its on-off form.
+With its gain made large each continuous form is its on-off form (the hybrid's, at alpha = 1
+and 0, the on-off skyhook and groundhook).
 """
 
 from __future__ import annotations
@@ -28,7 +31,9 @@ import numpy as np
 
 from .._validation import check_number
 from .base import Controller
-from .measurements import BODY_VELOCITY, DEFLECTION_VELOCITY, WHEEL_VELOCITY, coefficient_demand
+from .measurements import (
+    BODY_VELOCITY, DEFLECTION_VELOCITY, FIRM_LEVEL, WHEEL_VELOCITY, coefficient_demand,
+)
 
 
 @numba.njit(inline="always")
@@ -71,17 +76,13 @@ def _hybrid_force_per_gain(m, p):
 
 
 @numba.njit(inline="always")
-def _hybrid_switching(m, p):
-    return -_hybrid_force_per_gain(m, p) * m[DEFLECTION_VELOCITY]
-
-
-@numba.njit(inline="always")
 def _hybrid_demand(m, p):
     sigma = _hybrid_force_per_gain(m, p)
     velocity = m[DEFLECTION_VELOCITY]
     if sigma * velocity <= 0.0:
         return 0.0
-    return coefficient_demand(p[0] * sigma / velocity, m)
+    gain = p[0] if p[0] > 0.0 else m[FIRM_LEVEL]
+    return coefficient_demand(gain * sigma / velocity, m)
 
 
 @dataclass(frozen=True)
@@ -142,16 +143,15 @@ class Groundhook(_GainLaw):
 @dataclass(frozen=True)
 class HybridHook(_GainLaw):
     """Hybrid skyhook-groundhook (Goncalves & Ahmadian 2003): the clipped coefficient
-    G [alpha sigma_sky + (1 - alpha) sigma_gnd] / v_def (see the module docstring), or on-off
-    firm wherever that is dissipative (``gain`` None).
+    G [alpha sigma_sky + (1 - alpha) sigma_gnd] / v_def (see the module docstring); a
+    continuous law only.
 
     alpha : float - skyhook share, 1 = skyhook, 0 = groundhook [-]
-    gain : float or None - G of the continuous form [N s/m]
+    gain : float or None - G [N s/m]; None takes the damper's firm level
     """
 
     alpha: float = 0.5
 
-    switching: ClassVar = staticmethod(_hybrid_switching)
     demand: ClassVar = staticmethod(_hybrid_demand)
     reads: ClassVar[tuple[str, ...]] = ("suspension_velocity", "body_velocity", "wheel_velocity")
     switching_unit: ClassVar[str] = "m^2/s^2"
@@ -162,6 +162,10 @@ class HybridHook(_GainLaw):
             "HybridHook", "alpha", self.alpha, "fraction", "-",
             fix="alpha is the skyhook share: 1 = skyhook, 0 = groundhook"))
         super().__post_init__()
+
+    @property
+    def on_off(self):
+        return False
 
     @property
     def batch_fields(self):

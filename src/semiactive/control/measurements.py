@@ -1,7 +1,8 @@
 """The measurement vector every control law may read, one named table.
 
-A law's ``demand(m, p)`` and ``switching(m, p)`` get ``m``, a float64 vector laid out as
-``MEASUREMENTS``; the constants below are its indices (numba folds them into the compiled
+A law's ``demand(m, p)`` and ``switching(m, p)`` get ``m``, a tuple of floats laid out as
+``MEASUREMENTS`` (a tuple, not an array: the compiled kernel keeps it in registers); the
+constants below are its indices (numba folds them into the compiled
 code). With ideal sensing the entries are the exact values of the model; with production
 sensing (``sensing.Sensing``) they are what an ECU estimates from its sensors. Sign convention:
 ``suspension_deflection = body - wheel displacement`` (positive = extension), velocities and
@@ -38,6 +39,17 @@ N_MEASUREMENTS = len(MEASUREMENTS)
 
 (DEFLECTION, DEFLECTION_VELOCITY, BODY_VELOCITY, BODY_ACCELERATION, WHEEL_VELOCITY,
  WHEEL_ACCELERATION, TYRE_DEFLECTION, SOFT_LEVEL, FIRM_LEVEL) = range(N_MEASUREMENTS)
+
+@numba.njit(inline="always")
+def measurements(suspension_deflection, suspension_velocity, body_velocity, body_acceleration,
+                 wheel_velocity, wheel_acceleration, tyre_deflection, soft_level, firm_level):
+    """The measurement tuple ``m`` from its entries, in the order of ``MEASUREMENTS``."""
+    return (suspension_deflection, suspension_velocity, body_velocity, body_acceleration,
+            wheel_velocity, wheel_acceleration, tyre_deflection, soft_level, firm_level)
+
+
+assert measurements.py_func.__code__.co_varnames[:N_MEASUREMENTS] == MEASUREMENT_NAMES
+
 
 @numba.njit(inline="always")
 def coefficient_demand(coefficient, m):

@@ -38,10 +38,7 @@ import numpy as np
 
 from .._validation import check_choice, check_number
 from ..exceptions import ParameterError
-from .measurements import (
-    BODY_ACCELERATION, BODY_VELOCITY, DEFLECTION, DEFLECTION_VELOCITY, FIRM_LEVEL, SOFT_LEVEL,
-    TYRE_DEFLECTION, WHEEL_ACCELERATION, WHEEL_VELOCITY,
-)
+from .measurements import measurements
 
 MODES = ("ideal", "production")
 NEUTRAL_ESTIMATIONS = ("none", "at_stops", "filtered")
@@ -175,16 +172,31 @@ def gaussian(seed, case, sample, channel):
     return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
 
 
+@numba.njit(inline="always")
+def is_exact(sensing):
+    """True when ``sensing`` (a ``Sensing.vector``) reads the model's exact values: ideal
+    mode, no neutral error and no neutral estimation (``exact_measure`` then suffices)."""
+    return sensing[_MODE] == 0.0 and sensing[_NEUTRAL_OFFSET] == 0.0 and sensing[_NEUTRAL_MODE] == 0.0
+
+
+@numba.njit(inline="always")
+def exact_measure(x, vx, y, vy, z, body_acceleration, wheel_acceleration, soft_level,
+                  firm_level):
+    """The measurement tuple of the model's exact values (arguments as ``measure``)."""
+    return measurements(x - y, vx - vy, vx, body_acceleration, vy, wheel_acceleration, y - z,
+                        soft_level, firm_level)
+
+
 @numba.njit
-def measure(m, estimator, sensing, x, vx, y, vy, z, body_acceleration, wheel_acceleration,
-            car, soft_level, firm_level, case, sample):
-    """Fill the measurement vector ``m`` at one control sample and advance the estimator.
+def measure(estimator, sensing, x, vx, y, vy, z, body_acceleration, wheel_acceleration, m1, m2,
+            k2, soft_level, firm_level, case, sample):
+    """The measurement tuple at one control sample; advances the estimator.
 
     estimator : (N_ESTIMATOR,) state, zeros at the start of a run
     sensing : ``Sensing.vector``; x, vx, y, vy : body and wheel displacement [m] and velocity
         [m/s]; z : road displacement [m]; body_acceleration, wheel_acceleration [m/s^2]
-    car : (m1 [kg], m2 [kg], k1 [N/m], k2 [N/m], c2 [N s/m]); soft_level, firm_level : the
-        damper's levels (``measurements``); case, sample : indices of the noise stream
+    m1, m2 : body and wheel mass [kg]; k2 : tyre stiffness [N/m]; soft_level, firm_level :
+        the damper's levels (``measurements``); case, sample : indices of the noise stream
     """
     seed = np.int64(sensing[_SEED])
     reading = x - y + sensing[_NEUTRAL_OFFSET]
@@ -199,17 +211,10 @@ def measure(m, estimator, sensing, x, vx, y, vy, z, body_acceleration, wheel_acc
     if sensing[_NEUTRAL_MODE] == 2.0:
         decay = sensing[_NEUTRAL_DECAY]
         estimator[_NEUTRAL] = decay * estimator[_NEUTRAL] + (1.0 - decay) * reading
-    m[DEFLECTION] = reading - estimator[_NEUTRAL]
-    m[SOFT_LEVEL] = soft_level
-    m[FIRM_LEVEL] = firm_level
+    deflection = reading - estimator[_NEUTRAL]
     if not production:
-        m[DEFLECTION_VELOCITY] = vx - vy
-        m[BODY_VELOCITY] = vx
-        m[BODY_ACCELERATION] = body_acceleration
-        m[WHEEL_VELOCITY] = vy
-        m[WHEEL_ACCELERATION] = wheel_acceleration
-        m[TYRE_DEFLECTION] = y - z
-        return
+        return measurements(deflection, vx - vy, vx, body_acceleration, vy, wheel_acceleration,
+                            y - z, soft_level, firm_level)
     a_body = body_acceleration + sensing[_BODY_NOISE] * gaussian(seed, case, sample, 1)
     a_wheel = wheel_acceleration + sensing[_WHEEL_NOISE] * gaussian(seed, case, sample, 2)
     b = sensing[_DERIVATIVE_DECAY]
@@ -220,9 +225,6 @@ def measure(m, estimator, sensing, x, vx, y, vy, z, body_acceleration, wheel_acc
     gain = sensing[_INTEGRATION_GAIN]
     estimator[_V_BODY] = decay * estimator[_V_BODY] + gain * a_body
     estimator[_V_WHEEL] = decay * estimator[_V_WHEEL] + gain * a_wheel
-    m[DEFLECTION_VELOCITY] = estimator[_V_DEFLECTION]
-    m[BODY_VELOCITY] = estimator[_V_BODY]
-    m[BODY_ACCELERATION] = a_body
-    m[WHEEL_VELOCITY] = estimator[_V_WHEEL]
-    m[WHEEL_ACCELERATION] = a_wheel
-    m[TYRE_DEFLECTION] = -(car[0] * a_body + car[1] * a_wheel) / car[3]
+    return measurements(deflection, estimator[_V_DEFLECTION], estimator[_V_BODY], a_body,
+                        estimator[_V_WHEEL], a_wheel, -(m1 * a_body + m2 * a_wheel) / k2,
+                        soft_level, firm_level)

@@ -26,10 +26,10 @@ import numba
 import numpy as np
 
 from semiactive.control.base import on_off_demand, rate_limited
-from semiactive.control.measurements import N_MEASUREMENTS
-from semiactive.control.sensing import N_ESTIMATOR, measure
+from semiactive.control.sensing import N_ESTIMATOR, exact_measure, is_exact, measure
 from semiactive.engine.kernel import (
-    EXACT, FLAG_OUT_OF_RANGE, N_SIGNALS, N_SUMMARY, accelerations, biquad, hermite, accumulate,
+    EXACT, FLAG_OUT_OF_RANGE, N_SIGNALS, N_SUMMARY, accelerations, accumulate,
+    accumulate_square, biquad, hermite,
 )
 
 # <header>
@@ -39,10 +39,12 @@ from semiactive.dampers import TwoState as _Damper  # noqa: E402
 law_switching = _Law.switching
 law_demand = _Law.switching
 LAW_ON_OFF = True
+LAW_READS_ACCELERATION = False
 damper_target = _Damper.target_law
 damper_force = _Damper.force_law
 damper_coefficient = _Damper.coefficient_law
 damper_out_of_range = _Damper.out_of_range_law
+DAMPER_HAS_RANGE = False
 ACTUATOR_IS_OPENING = False
 # </header>
 
@@ -75,9 +77,10 @@ def run_case(i, integrator, car, law_parameters, control, timing, sensing, dampe
     vs = road_v[road_of_case[i]]
     level_0 = damper_target(0.0, q)
     level_1 = damper_target(1.0, q)
+    soft_map = maps[i, 0]
+    firm_map = maps[i, 1]
     x, vx, y, vy = (initial_state[i, 0], initial_state[i, 1], initial_state[i, 2],
                     initial_state[i, 3])
-    m = np.zeros(N_MEASUREMENTS)
     estimator = np.zeros(N_ESTIMATOR)
     ring = np.zeros(delay_steps + 1)
     values = np.zeros(N_SIGNALS)
@@ -98,16 +101,23 @@ def run_case(i, integrator, car, law_parameters, control, timing, sensing, dampe
     actuator = 0.0
     previous_acceleration = 0.0
     countdown = 0
+    exact_sensing = is_exact(sensing)
+    with_accelerations = LAW_READS_ACCELERATION or not exact_sensing
+    ax = ay = 0.0
     for k in range(n_samples):
         z = zs[k]
         vz = vs[k]
         if countdown == 0:
             if k == 0:
                 actuator = level_1  # the first sample measures with the firm setting
-            fd = damper_force(vx - vy, actuator, q, table)
-            ax, ay = accelerations(x, vx, y, vy, z, vz, fd, inv_m1, inv_m2, k1, k2, c2)
-            measure(m, estimator, sensing, x, vx, y, vy, z, ax, ay, car[i], soft, firm,
-                    i, k)
+            if with_accelerations:  # as they are before this sample's demand acts
+                fd = damper_force(vx - vy, actuator, q, table)
+                ax, ay = accelerations(x, vx, y, vy, z, vz, fd, inv_m1, inv_m2, k1, k2, c2)
+            if exact_sensing:
+                m = exact_measure(x, vx, y, vy, z, ax, ay, soft, firm)
+            else:
+                m = measure(estimator, sensing, x, vx, y, vy, z, ax, ay, m1, m2, k2, soft, firm,
+                            i, k)
             if LAW_ON_OFF:
                 raw = on_off_demand(law_switching(m, p), held, hysteresis)
             else:
@@ -117,15 +127,18 @@ def run_case(i, integrator, car, law_parameters, control, timing, sensing, dampe
                 ring[:] = held
             countdown = period_steps
         countdown -= 1
-        ring[k % (delay_steps + 1)] = held
-        demand = ring[(k + 1) % (delay_steps + 1)] if delay_steps > 0 else held
+        if delay_steps > 0:
+            slot = k % (delay_steps + 1)
+            ring[slot] = held
+            demand = ring[slot + 1 if slot < delay_steps else 0]
+        else:
+            demand = held
         target = damper_target(demand, q)
         if tau == 0.0 or k == 0:
             actuator = target
         v = vx - vy
         fd = damper_force(v, actuator, q, table)
-        c = damper_coefficient(v, actuator, q, table)
-        if damper_out_of_range(v, q):
+        if DAMPER_HAS_RANGE and damper_out_of_range(v, q):
             out_of_range += 1
         ax, ay = accelerations(x, vx, y, vy, z, vz, fd, inv_m1, inv_m2, k1, k2, c2)
         if k == 0:
@@ -147,6 +160,7 @@ def run_case(i, integrator, car, law_parameters, control, timing, sensing, dampe
         weighted_square += weighted
         weighted_fourth += weighted * weighted
         if n_keep > 0:
+            c = damper_coefficient(v, actuator, q, table)
             # <signals>
             values[0] = z
             # </signals>
@@ -157,7 +171,7 @@ def run_case(i, integrator, car, law_parameters, control, timing, sensing, dampe
         z1 = zs[k + 1]
         v1 = vs[k + 1]
         if integrator == EXACT:
-            mp = maps[i, 1] if actuator == level_1 else maps[i, 0]
+            mp = firm_map if actuator == level_1 else soft_map
             nx = (mp[0] * x + mp[1] * vx + mp[2] * y + mp[3] * vy
                   + mp[4] * z + mp[5] * vz + mp[6] * z1 + mp[7] * v1)
             nvx = (mp[8] * x + mp[9] * vx + mp[10] * y + mp[11] * vy

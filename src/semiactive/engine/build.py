@@ -22,7 +22,8 @@ import tempfile
 import uuid
 
 from .. import _compiled
-from ..signals import SIGNAL_INDEX, SIGNALS, SUMMARY_SIGNALS
+from ..dampers import Damper
+from ..signals import SIGNAL_INDEX, SIGNALS, SUMMARY, SUMMARY_SIGNALS
 
 _TEMPLATE = pathlib.Path(__file__).with_name("_kernel_template.py")
 _BLOCK = re.compile(r"^( *)# <(?P<name>\w+)>\n.*?^ *# </(?P=name)>\n", re.S | re.M)
@@ -69,18 +70,36 @@ def _header(law_class, on_off, damper_class, key):
         "law_switching = _Law.switching if _Law.switching is not None else _Law.demand",
         "law_demand = _Law.demand if _Law.demand is not None else _Law.switching",
         f"LAW_ON_OFF = {bool(on_off)}",
+        f"LAW_READS_ACCELERATION = {reads_acceleration(law_class)}",
         "damper_target = _Damper.target_law",
         "damper_force = _Damper.force_law",
         "damper_coefficient = _Damper.coefficient_law",
         "damper_out_of_range = _Damper.out_of_range_law",
+        f"DAMPER_HAS_RANGE = {damper_class.out_of_range_law is not Damper.out_of_range_law}",
         f"ACTUATOR_IS_OPENING = {bool(getattr(damper_class, 'actuator_is_opening', False))}",
     ]
     return lines
 
 
+ACCELERATIONS = {"body_acceleration", "wheel_acceleration"}
+"""Measurements the kernel computes at a control sample only for a law that reads them."""
+
+
+def reads_acceleration(law_class) -> bool:
+    """Whether the kernel must give the law the accelerations at a control sample: when it
+    says it reads one, or says nothing (an empty ``reads``)."""
+    return not law_class.reads or bool(set(law_class.reads) & ACCELERATIONS)
+
+
 def _summary_lines():
-    return [f"accumulate(sums, squares, peaks, {j}, {SIGNALS[name][2]})"
-            for j, name in enumerate(SUMMARY_SIGNALS)]
+    expressions = [SIGNALS[name][2] for name in SUMMARY_SIGNALS]
+    lines = []
+    if any(re.search(r"\bc\b", e) for e in expressions):  # the coefficient, when summarised
+        lines.append("c = damper_coefficient(v, actuator, q, table)")
+    for j, name in enumerate(SUMMARY_SIGNALS):
+        function = "accumulate" if "mean" in SUMMARY[name] else "accumulate_square"
+        lines.append(f"{function}(sums, squares, peaks, {j}, {SIGNALS[name][2]})")
+    return lines
 
 
 def _signal_lines():

@@ -70,8 +70,6 @@ def out_of_range_messages(flags, plan: RunPlan):
     if not np.any(counts > 0):
         return []
     worst = int(np.argmax(counts))
-    limit = plan.damper_parameters[worst, 0]
-    return [f"hydraulic damper: the suspension speed left the force table (|v| > {limit:g} "
-            f"m/s) in {int(np.sum(counts > 0))} case(s), worst case {worst} for "
-            f"{100 * counts[worst] / plan.time.size:.2f} % of its samples, where the force was "
-            "extrapolated linearly; raise Hydraulic(max_speed=...)"]
+    return [plan.damper.out_of_range_message(plan.damper_parameters[worst],
+                                             int(np.sum(counts > 0)), worst,
+                                             counts[worst] / plan.time.size)]

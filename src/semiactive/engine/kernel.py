@@ -67,6 +67,15 @@ def accumulate(sums, squares, peaks, j, value):
         peaks[j] = magnitude
 
 
+@numba.njit(inline="always")
+def accumulate_square(sums, squares, peaks, j, value):
+    """``accumulate`` without the running sum (for signals whose mean is not asked for)."""
+    squares[j] += value * value
+    magnitude = abs(value)
+    if magnitude > peaks[j]:
+        peaks[j] = magnitude
+
+
 def pad_sections(sos):
     """Weighting sections padded with pass-through sections to the kernel's fixed four."""
     if sos.shape[0] > N_COMFORT_SECTIONS:

@@ -15,7 +15,6 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..control.base import on_off_demand, rate_limited
-from ..control.measurements import N_MEASUREMENTS
 from ..control.sensing import N_ESTIMATOR, measure
 from ..exceptions import SimulationError
 from .batch import RunPlan
@@ -54,7 +53,6 @@ class CaseControl:
         self.event_located = (self.on_off and law.locatable and controller.period is None
                               and plan.delay_steps == 0 and controller.rate_limit is None
                               and controller.sensing.ideal)
-        self.m = np.zeros(N_MEASUREMENTS)
         self.estimator = np.zeros(N_ESTIMATOR)
         self.held = 0.0
         self.started = False
@@ -65,25 +63,25 @@ class CaseControl:
 
     def _measure(self, k, state, z, accelerations, estimator):
         x, vx, y, vy = state[:4]
-        measure(self.m, estimator, self.sensing, x, vx, y, vy, z, accelerations[0],
-                accelerations[1], self.car, self.levels[0], self.levels[1], self.case, k)
+        return measure(estimator, self.sensing, x, vx, y, vy, z, accelerations[0],
+                       accelerations[1], self.car[0], self.car[1], self.car[3], self.levels[0],
+                       self.levels[1], self.case, k)
 
     def sample(self, k, state, z, accelerations):
         """The controller's output at sample ``k`` of the grid (state, road height [m] and
         accelerations [m/s^2] at that time), updating its estimator and hold."""
-        self._measure(k, state, z, accelerations, self.estimator)
+        m = self._measure(k, state, z, accelerations, self.estimator)
         if self.on_off:
-            raw = on_off_demand(self.rule(self.m, self.p), self.held, self.hysteresis)
+            raw = on_off_demand(self.rule(m, self.p), self.held, self.hysteresis)
         else:
-            raw = self.rule(self.m, self.p)
+            raw = self.rule(m, self.p)
         self.held = raw if not self.started else rate_limited(raw, self.held, self.max_change)
         self.started = True
         return float(self.held)
 
     def switching_value(self, state, z):
         """The law's switching function at ``state`` (ideal sensing; event location only)."""
-        self._measure(0, state, z, (0.0, 0.0), np.zeros(N_ESTIMATOR))
-        return self.rule(self.m, self.p)
+        return self.rule(self._measure(0, state, z, (0.0, 0.0), np.zeros(N_ESTIMATOR)), self.p)
 
     def switching_event(self, demand, road):
         """Terminal solve_ivp event where the on-off law leaves its current ``demand``."""
