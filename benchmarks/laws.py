@@ -4,11 +4,14 @@ library against the seed's law on the same damper, all in the same run."""
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 import legacy_kernel
 from common import best_time
 import semiactive as sa
+from semiactive.engine import batch, fast
 from semiactive.engine.kernel import pad_sections
 from semiactive.engine.linear import exact_step_matrices
 from semiactive.metrics import weighting_sos
@@ -42,28 +45,50 @@ def _legacy_inputs(car, c_max):
         static_load=static, comfort=np.empty((n, 3)), dt=DT)
 
 
+def _paired_ratio(baseline, candidate, pairs=7):
+    """Median over interleaved runs of time(baseline) / time(candidate): robust to the load
+    of other processes, which hits both alike within a pair."""
+    baseline()
+    candidate()
+    ratios = []
+    for _ in range(pairs):
+        start = time.perf_counter()
+        baseline()
+        middle = time.perf_counter()
+        candidate()
+        ratios.append((middle - start) / (time.perf_counter() - middle))
+    return float(np.median(ratios))
+
+
 def bench_contract():
-    """The seed's case on the new kernel and on the pre-contract kernel, same inputs."""
+    """The seed's case on the contract's kernel and on the pre-contract kernel, same inputs:
+    the kernel calls alone (paired), and the whole simulate() call."""
     car = sa.parameter_set("goszczak2020")
     c_max = np.linspace(1500.0, 3000.0, N_CASES)
     inputs = _legacy_inputs(car, c_max)
-    legacy = best_time(lambda: legacy_kernel.run_batch(**inputs))
     damper = sa.dampers.TwoState(c_min=22.0, c_max=c_max)
-    engine = best_time(lambda: sa.simulate(car, damper, sa.control.SignSwitching(), sa.roads.Chirp(),
-                                       duration=DURATION, dt=DT, signals=[]))
-    new = sa.simulate(car, sa.dampers.TwoState(22.0, 2200.0), sa.control.SignSwitching(),
-                      sa.roads.Chirp(), duration=DURATION, dt=DT, signals=[])
-    one = _legacy_inputs(car, np.array([2200.0]))
-    legacy_kernel.run_batch(**one)
+    plan = batch.plan(car, damper, sa.control.SignSwitching(), sa.roads.Chirp(),
+                      duration=DURATION, dt=DT, signals=[], integrator="auto",
+                      initial_state=None, comfort_weighting="Wk")
+    kernel, arguments, outputs = fast.prepare(plan)
+    ratio = _paired_ratio(lambda: legacy_kernel.run_batch(**inputs), lambda: kernel(*arguments))
+    legacy = best_time(lambda: legacy_kernel.run_batch(**inputs))
+    engine = best_time(lambda: kernel(*arguments))
+    whole = best_time(lambda: sa.simulate(car, damper, sa.control.SignSwitching(),
+                                          sa.roads.Chirp(), duration=DURATION, dt=DT,
+                                          signals=[]))
     steps = N_CASES * round(DURATION / DT)
+    rms = outputs[1][:, 0, 1]
     return {
         "name": "seed chirp, SignSwitching + TwoState, 10,000 cases x 10 s at 1 ms: the law "
-                "contract's kernel against the pre-contract kernel (same run)",
-        "pre_contract_case_steps_per_second": steps / legacy,
-        "contract_case_steps_per_second": steps / engine,
-        "contract_speed_ratio": legacy / engine,
-        "same_rms_to_digits": float(-np.log10(abs(
-            new.summary["body_acceleration_rms"][0] / one["summary"][0, 0, 0] - 1) + 1e-17)),
+                "contract's kernel against the pre-contract kernel (same inputs, same run)",
+        "pre_contract_kernel_case_steps_per_second": steps / legacy,
+        "contract_kernel_case_steps_per_second": steps / engine,
+        "contract_kernel_speed_ratio_paired": ratio,
+        "simulate_case_steps_per_second": steps / whole,
+        "simulate_overhead_seconds": whole - engine,
+        "largest_rms_difference_relative": float(np.max(np.abs(
+            rms / inputs["summary"][:, 0, 0] - 1.0))),
     }
 
 

@@ -81,9 +81,16 @@ class Damper:
         arrays over the batch): the coefficient range [N s/m] by default."""
         return self.coefficient_range()
 
+    vector_fields: ClassVar[tuple[str, ...] | None] = None
+    """The fields that make up ``vector()`` in order, when it is just those (the engine then
+    builds the vectors of a whole batch at once); None when ``vector`` derives its values."""
+
     def vector(self) -> np.ndarray:
         """Flat parameter vector q of this damper (scalar fields)."""
-        raise NotImplementedError
+        if self.vector_fields is None:
+            raise NotImplementedError(
+                f"{type(self).__name__}: give `vector_fields` or a `vector()` method")
+        return np.array([float(getattr(self, f)) for f in self.vector_fields], dtype=float)
 
     def lookup_table(self) -> np.ndarray:
         """The 2-D table the compiled force reads (a placeholder for dampers without one)."""
@@ -141,11 +148,10 @@ class Linear(Damper):
         object.__setattr__(self, "coefficient", check_number(
             "Linear", "coefficient", self.coefficient, "non_negative", "N s/m"))
 
+    vector_fields: ClassVar[tuple[str, ...]] = ("coefficient",)
+
     def coefficient_range(self):
         return self.coefficient, self.coefficient
-
-    def vector(self):
-        return np.array([self.coefficient], dtype=float)
 
 
 @numba.njit(inline="always")
@@ -179,11 +185,10 @@ class TwoState(Damper):
                                                   "time_constant": ("non_negative", "s")})
         _check_range(type(self).__name__, self)
 
+    vector_fields: ClassVar[tuple[str, ...]] = ("c_min", "c_max")
+
     def coefficient_range(self):
         return self.c_min, self.c_max
-
-    def vector(self):
-        return np.array([self.c_min, self.c_max], dtype=float)
 
 
 @numba.njit(inline="always")
@@ -242,11 +247,10 @@ class Active(Damper):
     def coefficient_range(self):
         return 0.0, 0.0
 
+    vector_fields: ClassVar[tuple[str, ...]] = ("max_force",)
+
     def levels(self):
         return -np.asarray(self.max_force), self.max_force
-
-    def vector(self):
-        return np.array([self.max_force], dtype=float)
 
 
 SIZING_RULES = ("consistent", "turbulent")

@@ -354,6 +354,24 @@ def _per_case_pair(pair, shape):
         [np.broadcast_to(np.asarray(p, float), shape).reshape(-1) for p in pair]))
 
 
+def _damper_arrays(batch, damper):
+    """(vectors (n, n_q), tables (n_tables, r, c), table of each case (n,)) of the batch's
+    dampers: built field by field where the vector is just fields, else once per distinct
+    damper; a single placeholder table for dampers without one."""
+    if damper.vector_fields is not None:
+        vectors = np.column_stack([
+            np.broadcast_to(np.asarray(getattr(damper, f), float), batch.shape).reshape(-1)
+            for f in damper.vector_fields])
+    else:
+        vectors = batch.per_case({"damper": damper}, lambda d: d.vector())
+    if type(damper).lookup_table is Damper.lookup_table:
+        return (np.ascontiguousarray(vectors), damper.lookup_table()[None],
+                np.zeros(batch.size, dtype=np.int64))
+    variants, table_of_case = batch.distinct({"damper": damper})
+    tables = np.stack([d.lookup_table() for (d,) in variants])
+    return np.ascontiguousarray(vectors), np.ascontiguousarray(tables), table_of_case
+
+
 def plan(car, damper, controller, road, *, duration, dt, signals, integrator, initial_state,
          comfort_weighting) -> RunPlan:
     """Check a run and prepare its per-case arrays (see ``RunPlan``)."""
@@ -378,9 +396,7 @@ def plan(car, damper, controller, road, *, duration, dt, signals, integrator, in
                                     lambda c, law: law.parameters(c))
     if law_parameters.ndim == 1 or law_parameters.shape[1] == 0:
         law_parameters = np.zeros((batch.size, 1))
-    damper_parameters = batch.per_case({"damper": damper}, lambda d: d.vector())
-    variants, table_of_case = batch.distinct({"damper": damper})
-    tables = np.ascontiguousarray(np.stack([d.lookup_table() for (d,) in variants]))
+    damper_parameters, tables, table_of_case = _damper_arrays(batch, damper)
     period = period_steps * dt
     max_change = (np.inf if controller.rate_limit is None
                   else controller.rate_limit * period)

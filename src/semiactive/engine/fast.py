@@ -21,8 +21,10 @@ def _exact_maps(plan: RunPlan):
     if plan.integrator != EXACT:
         return np.zeros((n, 2, 32))
     target = type(plan.damper).target_law
-    coefficients = np.array([[target(0.0, q), target(1.0, q)]
-                             for q in plan.damper_parameters]).reshape(-1)
+    rows, row_of_case = unique_rows([plan.damper_parameters[:, j]
+                                     for j in range(plan.damper_parameters.shape[1])])
+    levels = np.array([[target(0.0, q), target(1.0, q)] for q in rows])
+    coefficients = levels[row_of_case].reshape(-1)
     combos, combo_of_level = unique_rows([np.repeat(plan.car_values[:, j], 2)
                                           for j in range(5)] + [coefficients])
     phi, gain = exact_step_matrices(*combos.T, plan.dt)
@@ -38,9 +40,9 @@ def road_table(plan: RunPlan):
     return np.ascontiguousarray(z), np.ascontiguousarray(vz), road_of_case
 
 
-def run(plan: RunPlan):
-    """(histories (n_keep, n, n_samples), summary (n, N_SUMMARY, 3), comfort (n, 3),
-    flags (n, N_FLAGS)) of the batch."""
+def prepare(plan: RunPlan):
+    """(the compiled kernel, its arguments, (histories, summary, comfort, flags) outputs) of
+    the batch: everything but the call itself."""
     n = plan.n_cases
     samples = plan.time.size
     needed = len(plan.keep) * n * samples * 8
@@ -50,18 +52,26 @@ def run(plan: RunPlan):
             f"needs {needed / 2**30:.1f} GiB; keep fewer with signals=[...] (signals=[] keeps "
             "only the summary) or simulate fewer cases at a time")
     road_z, road_v, road_of_case = road_table(plan)
-    histories = np.empty((len(plan.keep), n, samples))
-    summary = np.empty((n, len(SUMMARY_SIGNALS), len(STATISTICS)))
-    flags = np.zeros((n, N_FLAGS), dtype=np.int64)
-    comfort = np.empty((n, len(COMFORT_METRICS)))
+    outputs = (np.empty((len(plan.keep), n, samples)),
+               np.empty((n, len(SUMMARY_SIGNALS), len(STATISTICS))),
+               np.empty((n, len(COMFORT_METRICS))), np.zeros((n, N_FLAGS), dtype=np.int64))
+    histories, summary, comfort, flags = outputs
     kernel = build.kernel(type(plan.controller), plan.on_off, type(plan.damper))
-    kernel(plan.integrator, plan.car_values, plan.law_parameters, plan.control,
-           np.array([plan.period_steps, plan.delay_steps], dtype=np.int64), plan.sensing,
-           plan.damper_parameters, plan.tables, plan.table_of_case, plan.levels,
-           plan.time_constant, _exact_maps(plan), road_z, road_v, road_of_case,
-           plan.initial_state, keep_indices(plan.keep), histories, summary, flags,
-           pad_sections(plan.sos), plan.static_load, comfort, plan.dt)
-    return histories, summary, comfort, flags
+    arguments = (plan.integrator, plan.car_values, plan.law_parameters, plan.control,
+                 np.array([plan.period_steps, plan.delay_steps], dtype=np.int64), plan.sensing,
+                 plan.damper_parameters, plan.tables, plan.table_of_case, plan.levels,
+                 plan.time_constant, _exact_maps(plan), road_z, road_v, road_of_case,
+                 plan.initial_state, keep_indices(plan.keep), histories, summary, flags,
+                 pad_sections(plan.sos), plan.static_load, comfort, plan.dt)
+    return kernel, arguments, outputs
+
+
+def run(plan: RunPlan):
+    """(histories (n_keep, n, n_samples), summary (n, N_SUMMARY, 3), comfort (n, 3),
+    flags (n, N_FLAGS)) of the batch."""
+    kernel, arguments, outputs = prepare(plan)
+    kernel(*arguments)
+    return outputs
 
 
 def out_of_range_messages(flags, plan: RunPlan):
