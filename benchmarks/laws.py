@@ -109,21 +109,23 @@ LAWS = {
 
 def bench_laws():
     """Every law on the same 2,000 cases, on the two-state damper (exact integrator) and on
-    the continuous one (RK4), each as a ratio to the seed's law on that damper."""
+    the continuous one (RK4), each as a paired speed ratio to the seed's law on that damper."""
     car = sa.parameter_set("goszczak2020")
     road = sa.roads.Chirp()
     c_max = np.linspace(1500.0, 3000.0, N_LAW_CASES)
     steps = N_LAW_CASES * round(DURATION / DT)
     out = {"name": "every law, 2,000 chirp cases x 10 s at 1 ms, summary only: speed relative "
-                   "to the seed's law on the same damper (1 = as fast)"}
+                   "to the seed's law on the same damper (paired runs; 1 = as fast)"}
     for damper in (sa.dampers.TwoState(100.0, c_max), sa.dampers.Continuous(100.0, c_max)):
         label = type(damper).__name__
-        seconds = {name: best_time(lambda law=law: sa.simulate(car, damper, law, road, dt=DT,
-                                                           signals=[]), repeats=2)
-                   for name, law in LAWS.items()}
-        out[f"{label}: SignSwitching case_steps_per_second"] = steps / seconds["SignSwitching"]
-        for name, value in seconds.items():
-            out[f"{label}: {name}"] = seconds["SignSwitching"] / value
+
+        def run(law, damper=damper):
+            return lambda: sa.simulate(car, damper, law, road, dt=DT, signals=[])
+        seed = run(LAWS["SignSwitching"])
+        out[f"{label}: SignSwitching case_steps_per_second"] = steps / best_time(seed, 2)
+        for name, law in LAWS.items():
+            if name != "SignSwitching":
+                out[f"{label}: {name}"] = _paired_ratio(seed, run(law), pairs=3)
     active = best_time(lambda: sa.simulate(car, sa.dampers.Active(max_force=np.linspace(
         2e3, 8e3, N_LAW_CASES)), sa.control.ActiveLQR(), road, dt=DT, signals=[]), repeats=2)
     out["Active: ActiveLQR case_steps_per_second"] = steps / active

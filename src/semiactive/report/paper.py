@@ -11,12 +11,13 @@ import numpy as np
 
 from .. import __version__, control, dampers
 from ..simulate import simulate
+from ..studies import compare
 from ..studies import goszczak2020 as study
 from ..studies import goszczak2020_figures as figures
 from ..studies.hydraulic_seed import HydraulicSettings
 from ..studies.ride import RideSettings
 from ..vehicle import gamt
-from . import html, hydraulic_section, ride_section
+from . import compare_section, html, hydraulic_section, ride_section
 
 SENSITIVITY_FRACTIONS = (0.0, 0.01, 0.05, 0.1, 0.25)
 """Soft damping as fractions of c_max for the c_min sensitivity table [-]."""
@@ -97,13 +98,16 @@ def _verdict_text(verdict):
 
 def write_paper(out_dir, settings: study.SeedSettings | None = None,
                 hydraulic: HydraulicSettings | None = None,
-                ride: RideSettings | None = None) -> dict:
+                ride: RideSettings | None = None,
+                comparison: compare.CompareSettings | None = None) -> dict:
     """Run the seed study and write figures, metrics.json and report.html into ``out_dir``.
 
     out_dir : str or Path - output folder (created if missing)
     settings : SeedSettings - the ideal-damper part (c_min, dt, step, bands)
     hydraulic : HydraulicSettings - the hydraulic part (valve switching time, ...)
     ride : RideSettings - the ride part (ISO road, speeds, GAMT sweep, measured profile)
+    comparison : CompareSettings - Part 4, every law compared; None: the defaults of
+        `semiactive compare` (about a minute, most of it the reference-solver checks)
     """
     settings = settings or study.SeedSettings()
     out = pathlib.Path(out_dir)
@@ -130,6 +134,8 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
     }
     hydraulic_parts, hydraulic_metrics = hydraulic_section.build(out, settings, hydraulic)
     ride_parts, ride_metrics = ride_section.build(out, ride)
+    compare_parts, compare_metrics = compare_section.build(
+        out, compare.run_study(comparison))
     elapsed = time.perf_counter() - start
     f_body, f_wheel = car.natural_frequencies()
     metrics = {
@@ -146,11 +152,12 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
             "passive": float(passive.summary["tyre_lift_off_share"][0]),
             "semi_active": float(semi.summary["tyre_lift_off_share"][0])},
         "provenance": semi.provenance, "elapsed_seconds": elapsed,
-        "hydraulic": hydraulic_metrics, "ride": ride_metrics,
+        "hydraulic": hydraulic_metrics, "ride": ride_metrics, "compare": compare_metrics,
     }
     (out / "metrics.json").write_text(json.dumps(metrics, indent=2))
     page = html.page("The seed study reproduced",
-                     _ideal_parts(metrics, settings, paths) + hydraulic_parts + ride_parts)
+                     _ideal_parts(metrics, settings, paths) + hydraulic_parts + ride_parts
+                     + compare_parts)
     (out / "report.html").write_text(page)
     return {"metrics": metrics, "files": {k: str(v) for k, v in paths.items()}}
 
@@ -179,7 +186,9 @@ def _ideal_parts(metrics, settings, paths):
             "(semi-active). Part 2 replaces them by the seed's hydraulic actuator with its "
             "damping valve and controllable bypass valve. Part 3 judges comfort and road "
             "holding on ISO 8608 roads with ISO 2631-1 weighting (the seed's Figs. 1-2 and its "
-            "planned validation on real roads)."),
+            "planned validation on real roads). Part 4 compares every control law of the "
+            "library on the same roads for two cars and settles the jump of the seed law's "
+            "frequency response near 7.45-7.5 Hz."),
         html.section("Part 1: ideal dampers"),
         html.section("Verdict on the seed's claim"),
         html.verdict(_verdict_text(verdict), verdict["holds_for_whole_record"]),

@@ -98,6 +98,24 @@ def steady_state_gains(time, road_displacement, outputs: dict, frequency, settle
     return gains, periods
 
 
+def steady_state_mean(time, history, frequency, settle_time: float) -> np.ndarray:
+    """Mean of a history over the same last whole road periods as ``steady_state_gains``.
+
+    time : ndarray (n_samples,) - sample times, uniform [s]
+    history : ndarray (n_cases, n_samples) - the signal [its unit]
+    frequency : array_like (n_cases,) - road frequency of each case [Hz]
+    settle_time : float - start-up time left out [s]
+    returns : ndarray (n_cases,) - the mean per case [unit of the history]
+    """
+    dt = float(time[1] - time[0])
+    frequency = np.asarray(frequency, dtype=float).reshape(-1)
+    out = np.empty(frequency.size)
+    for i, f in enumerate(frequency):
+        start, stop, _ = whole_period_window(time.size, dt, f, settle_time)
+        out[i] = np.mean(history[i, start:stop])
+    return out
+
+
 @dataclass(frozen=True)
 class FrequencyResponse:
     """Steady-state sine gains of one law over frequency and amplitude.
@@ -107,6 +125,9 @@ class FrequencyResponse:
     gains : dict - output name -> ndarray (A, F) of gains [see GAIN_UNITS]
     periods : ndarray (F,) - whole road periods averaged per frequency [-]
     label : str - the law, for legends [-]
+    mean_deflection : ndarray (A, F) or None - mean suspension deflection over the same
+        window divided by the road amplitude (0 for a linear car; an on-off law may settle
+        on a solution offset from the neutral position, which the travel gain includes) [m/m]
     """
 
     frequency: np.ndarray
@@ -114,6 +135,7 @@ class FrequencyResponse:
     gains: dict
     periods: np.ndarray
     label: str
+    mean_deflection: np.ndarray | None = None
 
     def amplitude_spread(self) -> dict[str, float]:
         """Largest relative spread of each gain over the amplitudes, max over frequencies of
@@ -159,10 +181,12 @@ def frequency_response(car: QuarterCar, damper, controller, frequencies=None, am
     gains, periods = steady_state_gains(result.time, result["road_displacement"],
                                         {name: result[name] for name in OUTPUTS}, cases,
                                         settle_time)
+    offset = steady_state_mean(result.time, result["suspension_deflection"], cases, settle_time)
     shape = (amplitude.size, frequency.size)
     return FrequencyResponse(frequency, amplitude,
                              {name: g.reshape(shape) for name, g in gains.items()},
-                             periods.reshape(shape)[0], label or type(controller).__name__)
+                             periods.reshape(shape)[0], label or type(controller).__name__,
+                             offset.reshape(shape) / amplitude[:, None])
 
 
 def analytic_gains(car: QuarterCar, damping: float, frequencies) -> dict[str, np.ndarray]:

@@ -355,23 +355,26 @@ COMPARISON_KEYS = {
 """Metrics of the passive / semi-active comparison: name -> (summary key, unit)."""
 
 
-def pool_metrics(summary, shape) -> dict[str, np.ndarray]:
+def pool_metrics(summary, shape, keys=None) -> dict[str, np.ndarray]:
     """Comparison metrics pooled over the last (seed) axis of a batch, shape[:-1] each.
 
     RMS indices are pooled as sqrt(mean(x^2)), VDV as (mean(VDV^4))^(1/4) (the VDV of one
-    record of the seeds' average fourth power), peaks as the maximum, shares as the mean.
+    record of the seeds' average fourth power), peaks as the maximum, shares and means as the
+    mean.
 
     summary : Mapping - ``result.summary`` [-]
     shape : tuple - batch shape, seeds last [-]
+    keys : dict or None - metric name -> (summary key, unit); None: ``COMPARISON_KEYS``; the
+        pooling rule follows the name (``vdv``, ``*_peak``, ``*_share`` or ``*_mean``, else RMS)
     """
     out = {}
-    for name, (key, _) in COMPARISON_KEYS.items():
+    for name, (key, _) in (COMPARISON_KEYS if keys is None else keys).items():
         values = np.asarray(summary[key], dtype=float).reshape(shape)
         if name == "vdv":
             out[name] = np.mean(values**4, axis=-1) ** 0.25
         elif name.endswith("_peak"):
             out[name] = values.max(axis=-1)
-        elif name == "lift_off_share":
+        elif name.endswith(("_share", "_mean")):
             out[name] = values.mean(axis=-1)
         else:
             out[name] = indicators.pooled_rms(values, axis=-1)

@@ -1,0 +1,331 @@
+"""The law comparison (`semiactive compare`, Part 4 of the paper): the law list, the table
+relative to passive, the findings, the frequency-resolved gains, the seed law's two periodic
+solutions near 7.45-7.5 Hz and the command line. Reduced settings throughout."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import semiactive as sa
+from semiactive.exceptions import ParameterError
+from semiactive.studies import compare
+from semiactive.studies import compare_hysteresis as hy
+from semiactive.studies import frequency as fr
+
+KMH = 1 / 3.6
+
+
+def small_settings(**changes):
+    options = dict(cars=("goszczak2020",), speeds=(60 * KMH,), seeds=1, duration=8.0,
+                   transient_duration=1.5, frequency_count=5, settle_time=3.0, window=2.0)
+    options.update(changes)
+    return compare.CompareSettings(**options)
+
+
+@pytest.fixture(scope="module")
+def table():
+    return compare.run_comparison(small_settings())
+
+
+@pytest.fixture(scope="module")
+def setup():
+    return compare.car_setup("goszczak2020", compare.CompareSettings())
+
+
+# --- laws, cars, settings -------------------------------------------------------------------------
+
+
+def test_every_law_class_runs_on_the_damper_it_needs(setup):
+    entries = compare.law_entries(setup)
+    assert {type(e.law) for e in entries} == set(sa.control.LAWS)
+    assert len({e.key for e in entries}) == len(entries)
+    for e in entries:
+        if e.kind == "passive":
+            assert isinstance(e.damper, sa.dampers.Linear) and e.damper.coefficient == 2200.0
+        elif e.kind == "active":
+            assert isinstance(e.damper, sa.dampers.Active)
+        elif e.law.on_off:
+            assert type(e.damper) is sa.dampers.TwoState
+        else:
+            assert type(e.damper) is sa.dampers.Continuous
+        if e.kind in ("on-off", "continuous") and e.key != "sign_switching_seed_range":
+            assert (e.damper.c_min, e.damper.c_max) == (setup.c_min, setup.c_max)
+        assert e.citation == type(e.law).citation
+    seed_range = next(e for e in entries if e.key == "sign_switching_seed_range")
+    assert (seed_range.damper.c_min, seed_range.damper.c_max) == (22.0, 2200.0)
+    assert not any(e.key == "sign_switching_seed_range"
+                   for e in compare.law_entries(setup, seed_range_row=False))
+
+
+def test_the_damper_range_is_set_per_car_from_its_cited_passive_value():
+    settings = compare.CompareSettings(soft_ratio=0.2, firm_ratio=3.0, active_force_ratio=0.5)
+    megane = compare.car_setup("megane", settings)
+    assert megane.passive == 1500.0
+    assert (megane.c_min, megane.c_max) == pytest.approx((300.0, 4500.0))
+    assert megane.max_force == pytest.approx(0.5 * 315.0 * 9.80665)
+    critical = 2 * np.sqrt(29500.0 * 315.0)
+    assert megane.damping_ratios == pytest.approx((300 / critical, 1500 / critical,
+                                                   4500 / critical))
+
+
+@pytest.mark.parametrize("changes, name", [
+    ({"soft_ratio": 1.2}, "soft_ratio"), ({"firm_ratio": 0.9}, "firm_ratio"),
+    ({"cars": ("goszczak2020", "nocar")}, "cars"), ({"dt": 0.01}, "dt"),
+    ({"seeds": 0}, "seeds"), ({"speeds": (10.0, -1.0)}, "speeds"),
+    ({"transient_duration": 0.2}, "transient_duration"), ({"seed_range_row": 1}, "seed_range_row")])
+def test_bad_settings_are_refused_naming_the_field(changes, name):
+    with pytest.raises(ParameterError, match=f"`{name}`"):
+        compare.CompareSettings(**changes)
+
+
+@pytest.mark.parametrize("changes, name", [
+    ({"frequency_high": 6.0}, "frequency_high"), ({"c_min": 3000.0}, "c_min"),
+    ({"measure_periods": 500}, "measure_periods"), ({"reference": "yes"}, "reference"),
+    ({"probe_frequencies": (7.5, -1.0)}, "probe_frequencies")])
+def test_bad_hysteresis_settings_are_refused_naming_the_field(changes, name):
+    with pytest.raises(ParameterError, match=f"`{name}`"):
+        hy.HysteresisSettings(**changes)
+
+
+# --- the table ------------------------------------------------------------------------------------
+
+
+def test_the_table_has_every_law_on_every_road(table):
+    roads = [r.key for r in table.roads]
+    assert roads == ["chirp", "step", "bump", "iso_60"]
+    laws = [e.key for e in table.laws["goszczak2020"]]
+    assert {(r.road, r.law) for r in table.rows} == {(a, b) for a in roads for b in laws}
+    assert len(table.rows) == len(roads) * len(laws)
+    for row in table.rows:
+        assert set(compare.TABLE_METRICS) <= set(row.values)
+        assert all(np.isfinite(row.values[m]) and row.values[m] > 0
+                   for m in compare.TABLE_METRICS)
+
+
+def test_changes_are_relative_to_the_passive_row_of_the_same_run(table):
+    for row in table.rows:
+        passive = table.row(row.car, row.road, "passive")
+        for metric in compare.TABLE_METRICS:
+            assert row.change[metric] == pytest.approx(
+                100 * (row.values[metric] / passive.values[metric] - 1), rel=1e-12, abs=1e-12)
+    assert all(v == 0 for v in table.row("goszczak2020", "iso_60", "passive").change.values()
+               if np.isfinite(v))
+
+
+def test_the_passive_row_is_the_passive_car_on_that_road(table):
+    """An independent run of the passive damper on the same ISO road gives the row's a_w."""
+    settings = table.settings
+    road = sa.roads.ISO8608("C", speed=60 * KMH, seed=1,
+                            length=60 * KMH * settings.duration + 10.0)
+    passive = sa.simulate(sa.parameter_set("goszczak2020"), sa.dampers.Linear(2200.0),
+                          sa.control.Passive(), road, duration=settings.duration,
+                          dt=settings.dt, signals=[], initial_state="road")
+    row = table.row("goszczak2020", "iso_60", "passive")
+    assert row.values["a_w"] == pytest.approx(
+        passive.summary["weighted_body_acceleration_rms"][0], rel=1e-12)
+    assert row.values["travel_peak"] == pytest.approx(
+        passive.summary["suspension_deflection_peak"][0], rel=1e-12)
+
+
+def test_findings_name_the_best_law_and_every_law_that_loses(table):
+    semi = table.semi_active("goszczak2020")
+    assert "passive" not in semi and "active_lqr" not in semi
+    for f in table.findings():
+        means = {k: np.mean(table.changes(f.car, f.group, k, f.metric)) for k in semi}
+        assert means[f.law] == min(means.values())
+        losers = {k for k in semi if np.any(table.changes(f.car, f.group, k, f.metric) > 0)}
+        assert set(f.worse_than_passive) == losers
+        assert f.beats_passive == bool(np.all(table.changes(f.car, f.group, f.law,
+                                                            f.metric) < 0))
+    # the table is honest: laws that lose to passive are shown as such
+    assert any(f.worse_than_passive for f in table.findings() if f.metric == "a_w")
+
+
+def test_on_off_jerk_is_set_by_the_step_and_continuous_jerk_is_not(table):
+    ratio = table.jerk_grid_ratio["goszczak2020"]
+    grid_set = table.grid_set_jerk("goszczak2020")
+    for key in ("sign_switching", "skyhook", "groundhook"):
+        assert ratio[key] == pytest.approx(2.0, rel=0.15) and key in grid_set
+    for key in ("passive", "clipped_lqr", "skyhook_clipped"):
+        assert ratio[key] < compare.JERK_GRID_LIMIT and key not in grid_set
+
+
+# --- frequency-resolved gains ---------------------------------------------------------------------
+
+
+def test_gain_ratios_are_against_passive_and_band_means_are_geometric(setup):
+    settings = small_settings(frequency_count=6)
+    entries = [e for e in compare.law_entries(setup) if e.key in ("passive", "skyhook_clipped")]
+    gains = compare.run_gains(setup, settings, entries)
+    np.testing.assert_allclose(gains.ratio("passive", "tyre_force"), 1.0)
+    direct = fr.frequency_response(setup.car, entries[1].damper, entries[1].law,
+                                   gains.frequency, (settings.sine_amplitude,),
+                                   settle_time=settings.settle_time, window=settings.window,
+                                   dt=settings.frequency_dt)
+    passive = fr.analytic_gains(setup.car, 2200.0, gains.frequency)["body_acceleration"]
+    np.testing.assert_allclose(gains.ratio("skyhook_clipped", "body_acceleration"),
+                               direct.gains["body_acceleration"][0] / passive, rtol=1e-3)
+    ratio = gains.ratio("skyhook_clipped", "body_acceleration")
+    low, high = compare.FREQUENCY_BANDS[0]
+    inside = (gains.frequency >= low) & (gains.frequency <= high)
+    assert gains.band_ratios()["skyhook_clipped"]["body_acceleration"][0] == pytest.approx(
+        np.exp(np.mean(np.log(ratio[inside]))))
+    assert gains.offsets()["passive"] == {"ranges": [], "largest": pytest.approx(0, abs=1e-3)}
+
+
+def test_frequency_response_reports_no_offset_for_a_linear_car(car):
+    response = fr.frequency_response(car, sa.dampers.Linear(2200.0), sa.control.Passive(),
+                                     [1.0, 7.5], (0.01,), settle_time=5.0, window=2.0)
+    assert np.all(np.abs(response.mean_deflection) < 1e-3)
+
+
+# --- the seed's law near 7.45-7.5 Hz --------------------------------------------------------------
+
+
+def test_loops_and_jumps_are_found_on_a_constructed_case():
+    f = np.round(np.arange(7.0, 8.01, 0.1), 6)
+    up = np.where(f < 7.75, 230.0 + f, 190.0 + f)      # jumps down between 7.7 and 7.8
+    down = np.where(f < 7.35, 230.0 + f, 190.0 + f)    # jumps up between 7.3 and 7.4
+    loops = hy.hysteresis_loops(f, {"a": up}, {"a": down}, 0.02)
+    assert loops == [(pytest.approx(7.4), pytest.approx(7.7))]
+    assert [(a, b) for a, b, _ in hy.jumps(f, up, 0.05)] == [(pytest.approx(7.7),
+                                                               pytest.approx(7.8))]
+    assert hy.hysteresis_loops(f, {"a": up}, {"a": up * (1 + 1e-3)}, 0.02) == []
+    assert hy.jumps(f, 230.0 + f, 0.05) == []
+
+
+def test_bisection_finds_where_a_monotone_test_stops_holding():
+    calls = []
+
+    def holds(i):
+        calls.append(i)
+        return i <= 13
+    assert hy._bisect(list(range(40)), holds) == (13, 14)
+    assert len(set(calls)) <= 8
+    assert hy._bisect(list(range(5)), lambda i: True) is None
+    assert hy._bisect(list(range(5)), lambda i: False) is None
+
+
+def test_branches_are_classified_by_the_mean_deflection():
+    assert hy.branch_of(0.001, 0.01, 0.2) == "symmetric"
+    assert hy.branch_of(-0.005, 0.01, 0.2) == "offset down"
+    assert hy.branch_of(0.005, 0.01, 0.2) == "offset up"
+    assert hy.steps_per_period(7.45, 5e-4) % 2 == 0
+
+
+SEED = dict(damper=sa.dampers.TwoState(22.0, 2200.0), law=sa.control.SignSwitching())
+
+
+def _run(car, frequency, state, periods, **options):
+    return hy.periodic_run(car, SEED["damper"], SEED["law"], frequency, 0.01, state, periods,
+                           10, 2.5e-4, **options)
+
+
+def test_the_offset_solution_and_its_mirror_image(car):
+    """At 7.5 Hz the seed's law settles from rest with the suspension compressed on average;
+    the mirror state -x(t - T/2) gives the extended twin with the same gains, and continuing a
+    converged solution for whole periods reproduces its end state (phase 0)."""
+    offset = _run(car, 7.5, None, 300)
+    assert offset.branch == "offset down" and offset.periodicity < 1e-6
+    assert offset.mean_deflection == pytest.approx(-0.0107, abs=5e-4)
+    mirror = _run(car, 7.5, offset.mirror_state(), 40)
+    assert mirror.branch == "offset up"
+    assert mirror.mean_deflection == pytest.approx(-offset.mean_deflection, rel=1e-6)
+    for name in fr.OUTPUTS:
+        assert mirror.gains[name] == pytest.approx(offset.gains[name], rel=1e-6)
+    again = _run(car, 7.5, offset.end_state, 20)
+    np.testing.assert_allclose(again.end_state, offset.end_state, atol=1e-9)
+
+
+def test_sweeps_up_and_down_end_on_different_solutions_between_7_4_and_7_5_hz(car):
+    common = dict(first_periods=300, periods=120, measure_periods=10, dt=2.5e-4)
+    grid = np.array([7.3, 7.4, 7.5])
+    up = hy.continue_sweep(car, SEED["damper"], SEED["law"], grid, 0.01, None, **common)
+    start = _run(car, 7.6, None, 300)
+    down = hy.continue_sweep(car, SEED["damper"], SEED["law"], grid[::-1], 0.01,
+                             start.end_state, direction="down", **common)
+    assert up.branches == ["symmetric"] * 3
+    assert down.branches[1:] == ["offset down"] * 2
+    loops = hy.hysteresis_loops(grid, up.all_gains(), down.all_gains(), 0.02)
+    assert loops and loops[0][0] <= 7.4 and loops[0][1] >= 7.5
+    # the offset solution is the more comfortable one at 7.5 Hz, with more travel
+    assert down.at(7.5).gains["body_acceleration"] < 0.9 * up.at(7.5).gains["body_acceleration"]
+    assert down.at(7.5).gains["suspension_deflection"] > up.at(7.5).gains["suspension_deflection"]
+
+
+def test_both_solutions_hold_with_continuous_time_switching_at_7_5_hz(car):
+    """The event-located reference solver keeps the offset solution and damps an offset added
+    to the symmetric one: two stable periodic solutions, not an artefact of sampling."""
+    symmetric = hy.continue_sweep(car, SEED["damper"], SEED["law"], [7.3, 7.4, 7.5], 0.01,
+                                  None, first_periods=300, periods=120, measure_periods=10,
+                                  dt=2.5e-4).at(7.5)
+    state = symmetric.end_state + np.array([2e-4, 0.0, 0.0, 0.0])
+    ref_symmetric = _run(car, 7.5, state, 40, method="reference")
+    assert ref_symmetric.offset_growth() < 0.5
+    offset = _run(car, 7.5, None, 300)
+    ref_offset = _run(car, 7.5, offset.end_state, 25, method="reference")
+    assert ref_offset.branch == "offset down"
+    assert ref_offset.mean_deflection == pytest.approx(offset.mean_deflection, rel=0.02)
+
+
+def test_hysteresis_study_verdicts_follow_its_runs():
+    settings = hy.HysteresisSettings(
+        frequency_low=7.3, frequency_high=7.7, frequency_step=0.1, dt=5e-4, first_periods=300,
+        settle_periods=100, measure_periods=10, probe_frequencies=(7.5,), random_starts=1,
+        probe_periods=100, reference=False)
+    study = hy.run_hysteresis(settings)
+    assert study.loops == hy.hysteresis_loops(study.up.frequency, study.up.all_gains(),
+                                              study.down.all_gains(), 0.02)
+    probe = study.probes[0]
+    assert sum(probe.branch_counts().values()) == len(probe.starts) == 8
+    assert study.coexisting == (len(probe.confirmed()) > 1)
+    assert study.coexisting
+    assert study.symmetric_end is None and study.continuous_time_range() is None
+    effect = study.offset_effect()  # the offset solution: softer on the body, more travel
+    assert effect["body_acceleration"] == "lower" and effect["suspension_deflection"] == "higher"
+    ratios = study.branch_ratios(probe)
+    for branch, values in ratios.items():
+        assert values["body_acceleration"] == pytest.approx(
+            probe.gains_by_branch("body_acceleration")[branch]
+            / study.passive_at(7.5, "body_acceleration"))
+
+
+# --- the command line -----------------------------------------------------------------------------
+
+
+def _cli(*args):
+    return subprocess.run([sys.executable, "-m", "semiactive.cli", "compare", *args],
+                          capture_output=True, text=True)
+
+
+def test_cli_writes_the_report_and_the_metrics(tmp_path):
+    completed = _cli("--out", str(tmp_path), "--cars", "megane", "--speeds", "90",
+                     "--seeds", "1", "--duration", "6", "--no-reference", "--no-timing")
+    assert completed.returncode == 0, completed.stderr
+    assert (tmp_path / "report.html").stat().st_size > 10_000
+    for name in ("compare_tradeoff_megane.png", "compare_gains_megane.png",
+                 "compare_hysteresis.png", "compare_solutions.png"):
+        assert (tmp_path / name).stat().st_size > 10_000, name
+    metrics = json.loads((tmp_path / "metrics.json").read_text())
+    assert metrics["settings"]["cars"] == ["megane"]
+    laws = {e["key"] for e in metrics["laws"]["megane"]}
+    assert {(r["road"], r["law"]) for r in metrics["table"]} == {
+        (road, law) for road in ("chirp", "step", "bump", "iso_90") for law in laws}
+    assert metrics["hysteresis"]["branch_ends"] == [None, None]
+    html = (tmp_path / "report.html").read_text()
+    assert "Part 4" in html and "7.45-7.5 Hz" in html and "Who wins where" in html
+    assert "two periodic solutions" in completed.stdout
+
+
+@pytest.mark.parametrize("args, option", [
+    (["--cars", "goszczak2020,nocar"], "--cars"), (["--speeds", "30,-60"], "--speeds"),
+    (["--speeds", "fast"], "--speeds"), (["--soft-ratio", "1.5"], "--soft-ratio"),
+    (["--seeds", "0"], "--seeds"), (["--dt", "0.02"], "--dt")])
+def test_cli_refuses_bad_input_naming_the_option(tmp_path, args, option):
+    completed = _cli("--out", str(tmp_path), *args)
+    assert completed.returncode == 2
+    assert option in completed.stderr
+    assert not (tmp_path / "report.html").exists()
