@@ -103,9 +103,10 @@ def test_clipped_lqr_gains_solve_the_riccati_equation_and_give_the_optimal_cost(
                                .parameters(car), k)
 
 
-def _engine_and_reference(car, damper, law, road, dt):
-    fast = sa.simulate(car, damper, law, road, dt=dt, signals=[])
-    ref = sa.simulate(car, damper, law, road, dt=dt, signals=[], method="reference")
+def _engine_and_reference(car, damper, law, road, dt, duration=None):
+    fast = sa.simulate(car, damper, law, road, dt=dt, duration=duration, signals=[])
+    ref = sa.simulate(car, damper, law, road, dt=dt, duration=duration, signals=[],
+                      method="reference")
     return fast.summary["body_acceleration_rms"][0], ref.summary["body_acceleration_rms"][0]
 
 
@@ -118,8 +119,9 @@ def test_engine_agrees_with_the_reference_solver(car, name, road_name):
         law, damper = SEMI_ACTIVE[name], sa.dampers.Continuous(C_MIN, C_MAX)
     if not type(law).locatable:
         law = dataclasses.replace(law, period=2e-3)  # sampled: the reference samples alike
-    road = sa.roads.Chirp(end_frequency=2.5) if road_name == "chirp" else iso_road()
-    fast, ref = _engine_and_reference(car, damper, law, road, 5e-4)
+    road = sa.roads.Chirp() if road_name == "chirp" else iso_road()
+    duration = 6.0 if road_name == "chirp" else None  # 0.5 -> 1.7 Hz: through the body mode
+    fast, ref = _engine_and_reference(car, damper, law, road, 5e-4, duration)
     assert fast == pytest.approx(ref, rel=5e-3)
 
 
