@@ -68,6 +68,13 @@ class Batch:
                     for case in first]
         return variants, index.astype(np.int64)
 
+    def columns(self, values) -> np.ndarray:
+        """The scalars or arrays ``values``, each broadcast to the batch, as the columns of a
+        contiguous (n_cases, len(values)) array."""
+        return np.ascontiguousarray(np.column_stack(
+            [np.broadcast_to(np.asarray(value, float), self.shape).reshape(-1)
+             for value in values]))
+
     def per_case(self, components: dict, evaluate):
         """``evaluate(*scalar components)`` for every case, computed once per distinct
         combination and stacked: (n_cases, ...)."""
@@ -348,24 +355,16 @@ def comfort_filter(weighting, dt):
             f"({error}); use a smaller dt or comfort_weighting=None") from None
 
 
-def _per_case_pair(pair, shape):
-    """(soft, firm) values broadcast to the batch: (n_cases, 2)."""
-    return np.ascontiguousarray(np.column_stack(
-        [np.broadcast_to(np.asarray(p, float), shape).reshape(-1) for p in pair]))
-
-
 def _damper_arrays(batch, damper):
     """(vectors (n, n_q), tables (n_tables, r, c), table of each case (n,)) of the batch's
     dampers: built field by field where the vector is just fields, else once per distinct
     damper; a single placeholder table for dampers without one."""
     if damper.vector_fields is not None:
-        vectors = np.column_stack([
-            np.broadcast_to(np.asarray(getattr(damper, f), float), batch.shape).reshape(-1)
-            for f in damper.vector_fields])
+        vectors = batch.columns([getattr(damper, f) for f in damper.vector_fields])
     else:
         vectors = batch.per_case({"damper": damper}, lambda d: d.vector())
     if type(damper).lookup_table is Damper.lookup_table:
-        return (np.ascontiguousarray(vectors), damper.lookup_table()[None],
+        return (vectors, damper.lookup_table()[None],
                 np.zeros(batch.size, dtype=np.int64))
     variants, table_of_case = batch.distinct({"damper": damper})
     tables = np.stack([d.lookup_table() for (d,) in variants])
@@ -381,12 +380,9 @@ def plan(car, damper, controller, road, *, duration, dt, signals, integrator, in
     keep = kept_signals(signals)
     components = {"car": car, "damper": damper, "controller": controller, "road": road}
     batch = broadcast(components)
-    v = batch.values
-    car_values = np.ascontiguousarray(np.column_stack(
-        [np.broadcast_to(np.asarray(getattr(car, f), float), batch.shape).reshape(-1)
-         for f in CAR_FIELDS]))
+    car_values = batch.columns([getattr(car, f) for f in CAR_FIELDS])
     integrator_code = choose_integrator(integrator, damper)
-    coefficients = _per_case_pair(damper.coefficient_range(), batch.shape)
+    coefficients = batch.columns(damper.coefficient_range())
     combos, _ = unique_rows([np.repeat(car_values[:, j], 2) for j in range(5)]
                             + [coefficients.reshape(-1)])
     check_step(combos, dt, integrator_code)
@@ -401,8 +397,7 @@ def plan(car, damper, controller, road, *, duration, dt, signals, integrator, in
     max_change = (np.inf if controller.rate_limit is None
                   else controller.rate_limit * period)
     control = np.tile([controller.hysteresis, max_change], (batch.size, 1))
-    time_constant = np.ascontiguousarray(np.broadcast_to(
-        np.asarray(getattr(damper, "time_constant", 0.0), float), batch.shape).reshape(-1))
+    time_constant = batch.columns([getattr(damper, "time_constant", 0.0)])[:, 0].copy()
     static_load = np.ascontiguousarray(
         (car_values[:, 0] + car_values[:, 1]) * STANDARD_GRAVITY)
     return RunPlan(
@@ -412,7 +407,7 @@ def plan(car, damper, controller, road, *, duration, dt, signals, integrator, in
         control=np.ascontiguousarray(control), sensing=controller.sensing.vector(period),
         damper_parameters=damper_parameters, tables=tables,
         table_of_case=table_of_case.astype(np.int64),
-        levels=_per_case_pair(damper.levels(), batch.shape), time_constant=time_constant,
+        levels=batch.columns(damper.levels()), time_constant=time_constant,
         initial_state=initial_states(initial_state, batch, road), sos=sos,
         static_load=static_load, comfort_weighting=comfort_weighting)
 

@@ -58,9 +58,8 @@ def biquad(section, x, s0, s1):
 
 
 @numba.njit(inline="always")
-def accumulate(sums, squares, peaks, j, value):
-    """Add one sample of summary signal ``j`` to its running sum, sum of squares and peak."""
-    sums[j] += value
+def accumulate_square(sums, squares, peaks, j, value):
+    """``accumulate`` without the running sum (for signals whose mean is not asked for)."""
     squares[j] += value * value
     magnitude = abs(value)
     if magnitude > peaks[j]:
@@ -68,12 +67,10 @@ def accumulate(sums, squares, peaks, j, value):
 
 
 @numba.njit(inline="always")
-def accumulate_square(sums, squares, peaks, j, value):
-    """``accumulate`` without the running sum (for signals whose mean is not asked for)."""
-    squares[j] += value * value
-    magnitude = abs(value)
-    if magnitude > peaks[j]:
-        peaks[j] = magnitude
+def accumulate(sums, squares, peaks, j, value):
+    """Add one sample of summary signal ``j`` to its running sum, sum of squares and peak."""
+    sums[j] += value
+    accumulate_square(sums, squares, peaks, j, value)
 
 
 def pad_sections(sos):
