@@ -78,7 +78,7 @@ def bench_contract():
                                           sa.roads.Chirp(), duration=DURATION, dt=DT,
                                           signals=[]))
     steps = N_CASES * round(DURATION / DT)
-    rms = outputs[1][:, 0, 1]
+    rms = outputs[1][:, 0]  # the default summary starts with the RMS body acceleration
     return {
         "name": "seed chirp, SignSwitching + TwoState, 10,000 cases x 10 s at 1 ms: the law "
                 "contract's kernel against the pre-contract kernel (same inputs, same run)",

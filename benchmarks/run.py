@@ -14,6 +14,7 @@ from scipy.integrate import solve_ivp
 import semiactive as sa
 from common import best_time
 from gamt_sweep import bench as bench_gamt_sweep
+from engine import bench_engine, bench_roads_and_dampers
 from laws import bench_contract, bench_laws
 
 DT = 1e-3
@@ -49,7 +50,12 @@ def bench_seed_batch():
     def engine():
         sa.simulate(car, damper, controller, road, duration=DURATION, dt=DT, signals=[])
 
+    def engine_rms_only():
+        sa.simulate(car, damper, controller, road, duration=DURATION, dt=DT, signals=[],
+                    summary=["body_acceleration_rms"])
+
     engine_time = best_time(engine)
+    rms_only_time = best_time(engine_rms_only)
     script_time = best_time(lambda: typical_script_case(car, 22.0, 2200.0, road), repeats=2)
     single = sa.dampers.TwoState(c_min=22.0, c_max=2200.0)
     reference_time = best_time(lambda: sa.simulate(car, single, controller, road, dt=DT,
@@ -62,6 +68,7 @@ def bench_seed_batch():
         "case_steps_per_second": N_CASES * steps / engine_time,
         "solve_ivp_script_seconds_per_case": script_time,
         "ratio_to_solve_ivp_script": script_time / per_case,
+        "ratio_to_solve_ivp_script_rms_only": script_time / (rms_only_time / N_CASES),
         "reference_seconds_per_case": reference_time,
         "ratio_to_reference_path": reference_time / per_case,
     }
@@ -105,8 +112,8 @@ def _cpu_name():
 
 
 def main():
-    results = [bench_contract(), bench_laws(), bench_seed_batch(), bench_hydraulic_batch(),
-               bench_gamt_sweep()]
+    results = [bench_engine(), bench_roads_and_dampers(), bench_contract(), bench_laws(),
+               bench_seed_batch(), bench_hydraulic_batch(), bench_gamt_sweep()]
     print(f"CPU: {_cpu_name()}")
     for r in results:
         print(r["name"])

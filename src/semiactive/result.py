@@ -2,32 +2,28 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 
 import numpy as np
 
-from .signals import SIGNALS, SUMMARY_SIGNALS, summary_keys
+from .signals import SIGNALS, metric
 
 
 class Summary(Mapping):
     """Summary metrics of every case, ``summary["body_acceleration_rms"]`` -> (n_cases,).
 
-    Keys are ``<signal>_<statistic>`` for the entries of ``semiactive.signals.SUMMARY`` (the
-    statistics "mean", "rms" and "peak", max |x|), plus "dynamic_tyre_load_ratio" (RMS dynamic
-    tyre load over the static load), "tyre_lift_off_share" (share of samples with no tyre load)
-    and, with a comfort weighting, "weighted_body_acceleration_rms" (ISO 2631-1 a_w) and
+    The keys are those the run streamed (``simulate(summary=[...])``); by default
+    ``<signal>_<statistic>`` for the entries of ``semiactive.signals.SUMMARY`` (the statistics
+    "mean", "rms" and "peak", max |x|), plus "dynamic_tyre_load_ratio" (RMS dynamic tyre load
+    over the static load), "tyre_lift_off_share" (share of samples with no tyre load) and,
+    with a comfort weighting, "weighted_body_acceleration_rms" (ISO 2631-1 a_w) and
     "weighted_body_acceleration_vdv"; ``units[key]`` gives the unit.
     """
 
-    def __init__(self, table: np.ndarray, extra: dict | None = None):
-        self._values = {}
-        self.units = {}
-        for key, i, j in summary_keys():
-            self._values[key] = table[:, i, j]
-            self.units[key] = SIGNALS[SUMMARY_SIGNALS[i]][0]
-        for key, (values, unit) in (extra or {}).items():
-            self._values[key] = values
-            self.units[key] = unit
+    def __init__(self, values: dict):
+        self._values = dict(values)
+        self.units = {key: metric(key)[0] for key in self._values}
 
     def pick(self, cases) -> "Summary":
         """The summary of a subset of cases (an index array or a slice)."""
@@ -63,10 +59,10 @@ class Result:
     """
 
     def __init__(self, time, signals, summary, coords, batch_shape, provenance,
-                 diagnostics=(), extra_summary=None):
+                 diagnostics=()):
         self.time = time
         self._signals = signals
-        self.summary = Summary(summary, extra_summary)
+        self.summary = Summary(summary)
         self.coords = coords
         self.batch_shape = batch_shape
         self.provenance = provenance
@@ -74,7 +70,7 @@ class Result:
 
     @property
     def n_cases(self) -> int:
-        return len(self.summary["body_acceleration_rms"])
+        return math.prod(self.batch_shape)
 
     @property
     def units(self) -> dict[str, str]:

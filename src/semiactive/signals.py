@@ -63,28 +63,83 @@ SUMMARY: dict[str, tuple[str, ...]] = {
     "tyre_force": ("rms", "peak"),
     "damper_power": ("mean", "peak"),
 }
-"""Signals whose statistics every result holds in ``result.summary`` as
-``<signal>_<statistic>``, accumulated in the engine's loop so that no history is needed. A new
-summary metric is one entry here."""
+"""Signal statistics of the default summary (``<signal>_<statistic>``). Any statistic of any
+signal may be asked for by name (``simulate(summary=[...])``)."""
 
-SUMMARY_SIGNALS: tuple[str, ...] = tuple(SUMMARY)
+STREAMED: dict[str, tuple[str, str, str, str, str]] = {
+    "dynamic_tyre_load_ratio": (
+        "-", "RMS dynamic tyre load over the static load (m1 + m2) g, sigma(F_dyn) / F_stat",
+        "tyre_force * tyre_force", "sum", "sqrt(total / n) / static_load"),
+    "tyre_lift_off_share": (
+        "-", "share of samples with no tyre load, F_stat + F_dyn <= 0",
+        "(tyre_force <= -static_load) * 1.0", "sum", "total / n"),
+    "weighted_body_acceleration_rms": (
+        "m/s^2", "ISO 2631-1 a_w: RMS of the frequency-weighted body acceleration",
+        "weighted * weighted", "sum", "sqrt(total / n)"),
+    "weighted_body_acceleration_vdv": (
+        "m/s^1.75", "ISO 2631-1 vibration dose value of the weighted body acceleration",
+        "weighted * weighted * weighted * weighted", "sum", "(total * dt) ** 0.25"),
+}
+"""Metrics beyond the signal statistics: unit, meaning, the per-sample term, its reduction
+("sum", or "max" for a term >= 0: it starts from 0) and the final expression of the reduced ``total``. Terms read the signals by
+name, ``weighted`` (the body acceleration through the ISO 2631-1 weighting of the run) and
+``static_load`` [N]; final expressions read ``total``, ``n`` (samples), ``dt`` [s] and
+``static_load``. The kernel compiles both, ``metrics_of_histories`` evaluates them on arrays."""
+
+STATISTIC_TERMS: dict[str, tuple[str, str, str]] = {
+    "mean": ("{signal}", "sum", "total / n"),
+    "rms": ("{signal} * {signal}", "sum", "sqrt(total / n)"),
+    "peak": ("abs({signal})", "max", "total"),
+}
+"""How each statistic of a signal is streamed: (term, reduction, final), as ``STREAMED``."""
+
+WEIGHTED_METRICS = ("weighted_body_acceleration_rms", "weighted_body_acceleration_vdv")
 
 
-def summary_keys():
-    """(key, signal index in SUMMARY_SIGNALS, statistic index in STATISTICS) of every summary
-    metric, in order."""
-    return [(f"{signal}_{statistic}", i, STATISTICS.index(statistic))
-            for i, (signal, statistics) in enumerate(SUMMARY.items())
+def summary_keys(weighting: bool = True) -> tuple[str, ...]:
+    """The default summary: every statistic of ``SUMMARY``, then the ``STREAMED`` metrics
+    (the weighted ones only with a comfort weighting)."""
+    keys = [f"{signal}_{statistic}" for signal, statistics in SUMMARY.items()
             for statistic in statistics]
+    keys += [key for key in STREAMED if weighting or key not in WEIGHTED_METRICS]
+    return tuple(keys)
 
 
-def summary_of_histories(values):
-    """(len(SUMMARY_SIGNALS), len(STATISTICS)) statistics of one case from its histories
-    ``values`` (len(SIGNALS), n_samples), as the kernel streams them."""
+def metric(key: str) -> tuple[str, str, str, str, str]:
+    """(unit, meaning, term, reduction, final) of a summary metric; KeyError if unknown."""
+    if key in STREAMED:
+        return STREAMED[key]
+    signal, _, statistic = key.rpartition("_")
+    if signal not in SIGNALS or statistic not in STATISTIC_TERMS:
+        raise KeyError(key)
+    term, reduction, final = STATISTIC_TERMS[statistic]
+    return (SIGNALS[signal][0], f"{statistic} of {SIGNALS[signal][1]}",
+            term.format(signal=signal), reduction, final)
+
+
+def all_metric_keys() -> tuple[str, ...]:
+    """Every metric a summary can hold."""
+    return tuple(f"{s}_{statistic}" for s in SIGNALS for statistic in STATISTIC_TERMS) + tuple(
+        STREAMED)
+
+
+def metrics_of_histories(values, keys, weighted, static_load, dt):
+    """The metrics ``keys`` of one case from its histories ``values`` (len(SIGNALS),
+    n_samples), its weighted body acceleration ``weighted`` (n_samples,) or None, and its
+    static load [N], evaluated from the same terms the kernel streams: (len(keys),)."""
     import numpy as np
 
-    rows = [values[SIGNAL_INDEX[name]] for name in SUMMARY_SIGNALS]
-    return np.array([[np.mean(r), np.sqrt(np.mean(r * r)), np.max(np.abs(r))] for r in rows])
+    names = {name: values[i] for i, name in enumerate(SIGNALS)}
+    names.update(weighted=weighted, static_load=static_load, abs=np.abs)
+    out = np.empty(len(keys))
+    for j, key in enumerate(keys):
+        _, _, term, reduction, final = metric(key)
+        samples = eval(term, {"__builtins__": {}}, names)  # table expressions only
+        total = np.sum(samples) if reduction == "sum" else np.max(samples)
+        out[j] = eval(final, {"__builtins__": {}}, {"total": total, "n": samples.size,
+                                                    "dt": dt, "static_load": static_load,
+                                                    "sqrt": np.sqrt})
+    return out
 
 
 def evaluate(quantities: dict):

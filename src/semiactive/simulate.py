@@ -5,17 +5,17 @@ from __future__ import annotations
 import numpy as np
 import scipy.signal
 
-from . import __version__, metrics
+from . import __version__
 from ._validation import check_choice
 from .control.base import Controller
 from .dampers import Damper, Hydraulic
 from .engine import batch as batching
 from .engine import compressible, fast, reference
-from .engine.kernel import COMFORT_METRICS, EXACT
+from .engine.kernel import EXACT
 from .exceptions import SimulationError
 from .result import Result
 from .roads.base import Road
-from .signals import SIGNAL_INDEX, SUMMARY_SIGNALS, STATISTICS, summary_of_histories
+from .signals import SIGNAL_INDEX, metrics_of_histories
 from .vehicle import QuarterCar
 
 METHODS = ("fast", "reference")
@@ -24,7 +24,8 @@ METHODS = ("fast", "reference")
 def simulate(car: QuarterCar, damper: Damper, controller: Controller, road: Road, *,
              duration: float | None = None, dt: float = 5e-4, signals=None,
              method: str = "fast", integrator: str = "auto", initial_state=None,
-             comfort_weighting: str | None = "Wk", strict: bool = False) -> Result:
+             comfort_weighting: str | None = "Wk", summary=None,
+             strict: bool = False) -> Result:
     """Simulate a batch of quarter cars and return their signals and summary metrics.
 
     car : QuarterCar - the vehicle
@@ -46,6 +47,10 @@ def simulate(car: QuarterCar, damper: Damper, controller: Controller, road: Road
     comfort_weighting : str or None - ISO 2631-1 weighting ("Wk", "Wd", "Wf") of the body
         acceleration for the streamed comfort metrics a_w and VDV in the summary; None leaves
         them out (they need dt <= 5 ms for Wk and Wd) [-]
+    summary : list of str or None - the summary metrics to stream, by key
+        (``semiactive.signals.all_metric_keys()``: any statistic of any signal, and the
+        ``STREAMED`` metrics); None streams the default set (``signals.summary_keys``). The
+        compiled engine computes only what is asked for [-]
     strict : bool - raise SimulationError when the run reports trouble (``result.diagnostics``)
         instead of returning it with the result
 
@@ -58,20 +63,20 @@ def simulate(car: QuarterCar, damper: Damper, controller: Controller, road: Road
         raise ParameterError(f"simulate: `strict`={strict!r} must be True or False")
     plan = batching.plan(car, damper, controller, road, duration=duration, dt=dt,
                          signals=signals, integrator=integrator, initial_state=initial_state,
-                         comfort_weighting=comfort_weighting)
+                         comfort_weighting=comfort_weighting, summary=summary)
     chambered = isinstance(damper, Hydraulic) and damper.chambers is not None
     if chambered or method == "reference":
         solver = compressible if chambered else reference
-        histories, summary, comfort, diagnostics = _run_per_case(solver, plan)
+        histories, table, diagnostics = _run_per_case(solver, plan)
         integrator_name = compressible.SOLVER_NAME if chambered else reference.SOLVER_NAME
     else:
-        histories, summary, comfort, flags = fast.run(plan)
+        histories, table, flags = fast.run(plan)
         diagnostics = fast.out_of_range_messages(flags, plan)
         integrator_name = "exact" if plan.integrator == EXACT else "rk4"
     if diagnostics and strict:
         raise SimulationError("; ".join(diagnostics))
-    if not np.all(np.isfinite(summary)):
-        bad = int(np.flatnonzero(~np.isfinite(summary).all(axis=(1, 2)))[0])
+    if not np.all(np.isfinite(table)):
+        bad = int(np.flatnonzero(~np.isfinite(table).all(axis=1))[0])
         raise SimulationError(
             f"simulate: case {bad} produced non-finite values; reduce `dt` or check its "
             "parameters")
@@ -86,16 +91,10 @@ def simulate(car: QuarterCar, damper: Damper, controller: Controller, road: Road
         "components": {"car": repr(car), "damper": repr(damper),
                        "controller": repr(controller), "road": repr(road)},
     }
-    rms = STATISTICS.index("rms")
-    extra = {"dynamic_tyre_load_ratio": (summary[:, SUMMARY_SIGNALS.index("tyre_force"), rms]
-                                         / plan.static_load, "-"),
-             "tyre_lift_off_share": (comfort[:, 2], "-")}
     if plan.sos.shape[0]:
-        extra["weighted_body_acceleration_rms"] = (comfort[:, 0], "m/s^2")
-        extra["weighted_body_acceleration_vdv"] = (comfort[:, 1], "m/s^1.75")
         provenance["comfort_weighting"] = comfort_weighting
-    return Result(time=plan.time, signals=dict(zip(plan.keep, histories)), summary=summary,
-                  extra_summary=extra,
+    return Result(time=plan.time, signals=dict(zip(plan.keep, histories)),
+                  summary=dict(zip(plan.metrics, table.T)),
                   coords={name: plan.batch.values[name] for name in plan.batch.swept},
                   batch_shape=plan.batch.shape, provenance=provenance, diagnostics=diagnostics)
 
@@ -105,31 +104,21 @@ def _event_located(plan):
     return CaseControl(plan, 0).event_located
 
 
-def _comfort_from_histories(histories, sos, static_load, dt):
-    """The kernel's streamed comfort metrics, from sampled histories (per-case solvers)."""
-    acceleration = histories[SIGNAL_INDEX["body_acceleration"]]
-    tyre = histories[SIGNAL_INDEX["tyre_force"]]
-    comfort = np.empty((acceleration.shape[0], len(COMFORT_METRICS)))
-    weighted = (scipy.signal.sosfilt(sos, acceleration, axis=-1) if sos.shape[0]
-                else np.full_like(acceleration, np.nan))
-    comfort[:, 0] = np.sqrt(np.mean(weighted**2, axis=-1))
-    comfort[:, 1] = (np.sum(weighted**4, axis=-1) * dt) ** 0.25
-    comfort[:, 2] = metrics.lift_off_share(tyre, static_load)
-    return comfort
-
-
 def _run_per_case(solver, plan):
     """Run the cases one at a time with a per-case solver (the reference, or the stiff solver of
-    compressible chambers): the back-end outputs of ``fast.run`` and the diagnostics."""
+    compressible chambers): the back-end outputs of ``fast.run`` (histories, summary table)
+    and the diagnostics, the summary evaluated from the histories by the kernel's terms."""
     n = plan.n_cases
-    every = np.empty((len(SIGNAL_INDEX), n, plan.time.size))
-    summary = np.empty((n, len(SUMMARY_SIGNALS), len(STATISTICS)))
+    histories = np.empty((len(plan.keep), n, plan.time.size))
+    table = np.empty((n, len(plan.metrics)))
+    kept = [SIGNAL_INDEX[name] for name in plan.keep]
     diagnostics = []
     for i in range(n):
         signals, messages = solver.simulate_case(plan, i)
-        every[:, i] = signals
-        summary[i] = summary_of_histories(signals)
+        histories[:, i] = signals[kept]
+        acceleration = signals[SIGNAL_INDEX["body_acceleration"]]
+        weighted = scipy.signal.sosfilt(plan.sos, acceleration) if plan.sos.shape[0] else None
+        table[i] = metrics_of_histories(signals, plan.metrics, weighted, plan.static_load[i],
+                                        plan.dt)
         diagnostics += [f"case {i}: {message}" for message in messages]
-    comfort = _comfort_from_histories(every, plan.sos, plan.static_load, plan.dt)
-    histories = every[[SIGNAL_INDEX[name] for name in plan.keep]]
-    return histories, summary, comfort, diagnostics
+    return histories, table, diagnostics

@@ -1,23 +1,35 @@
-"""Template of the compiled batch kernel; ``engine.build`` writes one module per (law, damper)
-pair from it, with the lines between the ``<header>`` markers replaced by that pair's compiled
-functions and the ``<summary>`` and ``<signals>`` markers by code generated from
-``semiactive.signals``. Do not import this module to run it: the defaults below only make it
-valid Python.
+"""Template of the compiled batch kernel; ``engine.build`` writes one module per (law, damper,
+integrator, summary metrics, block size) from it, with the lines between the ``<name>``
+markers replaced by code generated for that combination (the law's and the damper's compiled
+functions, the parameter tuples, the streamed metrics from ``semiactive.signals.METRICS``,
+the recorded signals from ``semiactive.signals.SIGNALS``). Do not import this module to run
+it: the defaults below only make it valid Python.
 
-One call advances a batch of cases; cases run in parallel (``prange``). Per case, per step:
-at every control sample (every ``period_steps`` steps) the sensing fills the measurement vector
-from the state, the law gives its demand (an on-off law through its switching function and
-the hysteresis), the rate limit applies, and the demand enters the delay line; the damper's
-actuator moves towards the target of the delayed demand; signals are recorded into the kept
-histories and into the summary accumulators; then the mechanics advance by one step:
+Cases run in blocks of ``BLOCK`` lanes advanced in lockstep (structure of arrays): the time
+loop is outside, and each phase of a step is one loop over the lanes with no branch that
+differs between lanes, which the compiler turns into vector instructions. Blocks run in
+parallel (``prange``); a block's lanes past the last case repeat the last case and are not
+written, so every lane runs the same instructions and no result depends on the block size or
+the number of threads. Per step:
 
-- EXACT: s1 = Phi[level] s0 + G[level] d with precomputed exact maps for the damper's two
-  levels (valid when its force is -a v with a piecewise constant on the step grid);
-- RK4: classical Runge-Kutta on the mechanics, with a lagged actuator state taken from its exact
-  exponential solution within the step, any damper force law, and the road from the cubic
-  Hermite interpolant of its samples (the same road model the EXACT maps assume).
+- at a control sample (every ``period_steps`` steps, the same step for every lane) the
+  sensing fills each lane's measurement tuple, the law gives its demand (an on-off law through
+  its switching function and the hysteresis), the rate limit applies, and the demand enters
+  the delay line;
+- when histories are kept, the signals of the sample are written;
+- the damper's actuator moves towards the target of the delayed demand, the streamed metrics
+  take the sample, and the mechanics advance by one step (after the last sample too: that
+  state is never read, and a uniform step keeps the loop free of branches):
+  EXACT: s1 = Phi[level] s0 + G[level] d with the exact maps of the damper's two levels
+  (valid when its force is -a v with a piecewise constant on the step grid), selected per lane;
+  RK4: classical Runge-Kutta on the mechanics, with a lagged actuator state taken from its
+  exact exponential solution within the step, any damper force law, and the road from the
+  cubic Hermite interpolant of its samples (the same road model the EXACT maps assume).
 
-Nothing is allocated inside the time loop and no Python object is touched.
+The road samples of a block's lanes are copied, ``CHUNK`` steps at a time, into a small
+(CHUNK + 1, BLOCK) buffer that stays in the L1 cache, whether the batch shares one road or
+every case has its own. Nothing is allocated inside the time loop and no Python object is
+touched.
 """
 
 import math
@@ -27,10 +39,7 @@ import numpy as np
 
 from semiactive.control.base import on_off_demand, rate_limited
 from semiactive.control.sensing import N_ESTIMATOR, exact_measure, is_exact, measure
-from semiactive.engine.kernel import (
-    EXACT, FLAG_OUT_OF_RANGE, N_SIGNALS, N_SUMMARY, accelerations, accumulate,
-    accumulate_square, biquad, hermite,
-)
+from semiactive.engine.kernel import EXACT, FLAG_OUT_OF_RANGE, accelerations, biquad, hermite
 
 # <header>
 from semiactive.control.seed import SignSwitching as _Law  # noqa: E402
@@ -46,185 +55,290 @@ damper_coefficient = _Damper.coefficient_law
 damper_out_of_range = _Damper.out_of_range_law
 DAMPER_HAS_RANGE = False
 ACTUATOR_IS_OPENING = False
+INTEGRATOR = EXACT
+BLOCK = 16
+CHUNK = 32
+N_ACCUMULATORS = 1
+TRACK_JERK = False
+WEIGHTED = False
+N_P = 1
+N_Q = 2
 # </header>
+
+R_X, R_VX, R_Y, R_VY = 0, 1, 2, 3  # rows of the block's workspace: the state
+R_HELD, R_ACTUATOR, R_PREVIOUS, R_PREVIOUS_KEPT, R_OUT = 4, 5, 6, 7, 8
+R_CAR = 9  # m1, m2, k1, k2, c2
+R_INV_M1, R_INV_M2 = 14, 15
+R_SOFT, R_FIRM, R_LEVEL_1, R_TAU, R_DECAY_HALF = 16, 17, 18, 19, 20
+R_HYSTERESIS, R_MAX_CHANGE, R_STATIC = 21, 22, 23
+R_WEIGHTING = 24  # the weighting filter's 8 states
+R_Z, R_VZ, R_Z1, R_V1, R_DEMAND = 32, 33, 34, 35, 36  # the road over this step, the demand
+R_SOFT_MAP = 40  # the exact maps, 32 rows each
+R_FIRM_MAP = 72
+R_P = 104  # the law's parameters, then the damper's, then the metrics' accumulators
+R_Q = R_P + N_P
+R_ACC = R_Q + N_Q
+ROWS = R_ACC + N_ACCUMULATORS
 
 
 @numba.njit(inline="always")
-def _step_force(v, a, q, table):
-    return damper_force(v, a, q, table)
+def _parameters(WS, l):
+    # <law_tuple>
+    return (WS[R_P, l],)
+    # </law_tuple>
+
+
+@numba.njit(inline="always")
+def _damper_vector(WS, l):
+    # <damper_tuple>
+    return (WS[R_Q, l], WS[R_Q + 1, l])
+    # </damper_tuple>
+
+
+@numba.njit(inline="always")
+def _control(m, p, held, hysteresis, max_change, first):
+    """The demand held after this control sample, from the measurement tuple ``m``."""
+    if LAW_ON_OFF:
+        raw = on_off_demand(law_switching(m, p), held, hysteresis)
+    else:
+        raw = law_demand(m, p)
+    return raw if first else rate_limited(raw, held, max_change)
+
+
+@numba.njit(inline="always")
+def _sample_control(WS, l, table, sensing, exact_sensing, estimator, case, k, first):
+    """The demand lane ``l`` holds after a control sample at step ``k``: the sensing fills the
+    measurement tuple (the accelerations as they are before this sample's demand acts), the
+    law gives its demand, the hysteresis and the rate limit apply."""
+    x, vx, y, vy, z = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l], WS[R_Z, l]
+    m1, m2, k2 = WS[R_CAR, l], WS[R_CAR + 1, l], WS[R_CAR + 3, l]
+    ax = ay = 0.0
+    if LAW_READS_ACCELERATION or not exact_sensing:
+        fd = damper_force(vx - vy, WS[R_ACTUATOR, l], _damper_vector(WS, l), table)
+        ax, ay = accelerations(x, vx, y, vy, z, WS[R_VZ, l], fd, WS[R_INV_M1, l],
+                               WS[R_INV_M2, l], WS[R_CAR + 2, l], k2, WS[R_CAR + 4, l])
+    if exact_sensing:
+        m = exact_measure(x, vx, y, vy, z, ax, ay, WS[R_SOFT, l], WS[R_FIRM, l])
+    else:
+        m = measure(estimator, sensing, x, vx, y, vy, z, ax, ay, m1, m2, k2, WS[R_SOFT, l],
+                    WS[R_FIRM, l], case, k)
+    return _control(m, _parameters(WS, l), WS[R_HELD, l], WS[R_HYSTERESIS, l],
+                    WS[R_MAX_CHANGE, l], first)
+
+
+_sample_control_call = numba.njit(_sample_control.py_func)
+"""The same, compiled as a call: the separate control loop (sensing, histories) is not the
+hot path, and one inlined copy less shortens the compilation."""
+
+
+@numba.njit
+def _record(WS, l, tables, TABLE, histories, keep, i, k, first, delayed, dt):
+    """Write the kept signals of lane ``l`` (case ``i``) at step ``k`` into ``histories``."""
+    x, vx, y, vy, z, vz = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l], WS[R_Z, l], WS[R_VZ, l]
+    k1, k2, c2 = WS[R_CAR + 2, l], WS[R_CAR + 3, l], WS[R_CAR + 4, l]
+    q = _damper_vector(WS, l)
+    table = tables[TABLE[l]]
+    demand = WS[R_DEMAND, l] if delayed else WS[R_HELD, l]
+    target = damper_target(demand, q)
+    actuator = target if (WS[R_TAU, l] == 0.0 or first) else WS[R_ACTUATOR, l]
+    fd = damper_force(vx - vy, actuator, q, table)
+    ax, ay = accelerations(x, vx, y, vy, z, vz, fd, WS[R_INV_M1, l], WS[R_INV_M2, l], k1, k2, c2)
+    jerk = 0.0 if first else (ax - WS[R_PREVIOUS_KEPT, l]) / dt
+    WS[R_PREVIOUS_KEPT, l] = ax
+    opening = actuator if ACTUATOR_IS_OPENING else 0.0
+    c = damper_coefficient(vx - vy, actuator, q, table)
+    for j in range(keep.shape[0]):
+        # <signals>
+        histories[j, i, k] = z
+        # </signals>
+
+
+@numba.njit(inline="always")
+def _map_row(WS, row, l, x, vx, y, vy, z, vz, z1, v1):
+    """One row of an exact map (its 8 coefficients from workspace row ``row``) applied to the
+    state and the road at both ends of the step; the road's terms first and the state's in two
+    pairs, so that the chain from one step's state to the next is three operations long."""
+    road = (WS[row + 4, l] * z + WS[row + 5, l] * vz + WS[row + 6, l] * z1
+            + WS[row + 7, l] * v1)
+    return (road + WS[row, l] * x + WS[row + 1, l] * vx) + (WS[row + 2, l] * y
+                                                            + WS[row + 3, l] * vy)
+
+
+@numba.njit(inline="always")
+def _exact_row(WS, r, l, firm, x, vx, y, vy, z, vz, z1, v1):
+    """Row r of the exact map of the lane's level: both levels' rows computed, one selected
+    (a select of two loads would become one load from a selected address, which does not
+    vectorise)."""
+    soft = _map_row(WS, R_SOFT_MAP + 8 * r, l, x, vx, y, vy, z, vz, z1, v1)
+    firm_value = _map_row(WS, R_FIRM_MAP + 8 * r, l, x, vx, y, vy, z, vz, z1, v1)
+    return firm_value if firm else soft
 
 
 @numba.njit(cache=True, fastmath={"contract"})
-def run_case(i, integrator, car, law_parameters, control, timing, sensing, damper_parameters,
-             tables, table_of_case, levels, time_constant, maps, road_z, road_v, road_of_case,
-             initial_state, keep, histories, summary, flags, sos, static_load, comfort, dt):
-    """Advance case ``i`` of the batch; arguments as ``run_batch``."""
+def run_block(b, car, law_parameters, control, timing, sensing, damper_parameters, tables,
+              table_of_case, levels, time_constant, maps, road_z, road_v, road_of_case,
+              initial_state, keep, histories, summary, flags, sos, static_load, dt):
+    """Advance the cases of block ``b`` of the batch; arguments as ``run_batch``."""
+    n = car.shape[0]
     n_samples = road_z.shape[1]
     n_keep = keep.shape[0]
     period_steps = timing[0]
     delay_steps = timing[1]
-    m1, m2, k1, k2, c2 = car[i, 0], car[i, 1], car[i, 2], car[i, 3], car[i, 4]
-    inv_m1, inv_m2 = 1.0 / m1, 1.0 / m2
-    p = law_parameters[i]
-    q = damper_parameters[i]
-    table = tables[table_of_case[i]]
-    hysteresis = control[i, 0]
-    max_change = control[i, 1]
-    soft, firm = levels[i, 0], levels[i, 1]
-    tau = time_constant[i]
-    decay_half = math.exp(-0.5 * dt / tau) if tau > 0.0 else 0.0
-    zs = road_z[road_of_case[i]]
-    vs = road_v[road_of_case[i]]
-    level_0 = damper_target(0.0, q)
-    level_1 = damper_target(1.0, q)
-    soft_map = maps[i, 0]
-    firm_map = maps[i, 1]
-    x, vx, y, vy = (initial_state[i, 0], initial_state[i, 1], initial_state[i, 2],
-                    initial_state[i, 3])
-    estimator = np.zeros(N_ESTIMATOR)
-    ring = np.zeros(delay_steps + 1)
-    values = np.zeros(N_SIGNALS)
-    sums = np.zeros(N_SUMMARY)
-    squares = np.zeros(N_SUMMARY)
-    peaks = np.zeros(N_SUMMARY)
-    out_of_range = 0
-    weighted_square = 0.0
-    weighted_fourth = 0.0
-    lift_off = 0
+    exact_sensing = is_exact(sensing)
+    case = np.empty(BLOCK, np.int64)
+    for l in range(BLOCK):
+        case[l] = min(b * BLOCK + l, n - 1)
+    n_p = law_parameters.shape[1]
+    n_q = damper_parameters.shape[1]
+    WS = np.zeros((ROWS, BLOCK))  # every per-lane value in one array: rows are named below
+    TABLE = np.empty(BLOCK, np.int64)
+    ring = np.zeros((delay_steps + 1, BLOCK))
+    estimators = np.zeros((BLOCK, N_ESTIMATOR))
+    ZB = np.empty((CHUNK + 1, BLOCK))
+    VB = np.empty((CHUNK + 1, BLOCK))
+    for l in range(BLOCK):
+        i = case[l]
+        for j in range(5):
+            WS[R_CAR + j, l] = car[i, j]
+        WS[R_INV_M1, l], WS[R_INV_M2, l] = 1.0 / car[i, 0], 1.0 / car[i, 1]
+        for j in range(n_p):
+            WS[R_P + j, l] = law_parameters[i, j]
+        for j in range(n_q):
+            WS[R_Q + j, l] = damper_parameters[i, j]
+        for j in range(32):
+            WS[R_SOFT_MAP + j, l] = maps[i, 0, j]
+            WS[R_FIRM_MAP + j, l] = maps[i, 1, j]
+        WS[R_SOFT, l], WS[R_FIRM, l] = levels[i, 0], levels[i, 1]
+        WS[R_LEVEL_1, l] = damper_target(1.0, _damper_vector(WS, l))
+        tau = time_constant[i]
+        WS[R_TAU, l] = tau
+        WS[R_DECAY_HALF, l] = math.exp(-0.5 * dt / tau) if tau > 0.0 else 0.0
+        WS[R_HYSTERESIS, l], WS[R_MAX_CHANGE, l] = control[i, 0], control[i, 1]
+        WS[R_STATIC, l] = static_load[i]
+        TABLE[l] = table_of_case[i]
+        for j in range(4):
+            WS[R_X + j, l] = initial_state[i, j]
+        WS[R_ACTUATOR, l] = WS[R_LEVEL_1, l]  # the first sample measures with the firm setting
     f0 = (sos[0, 0], sos[0, 1], sos[0, 2], sos[0, 4], sos[0, 5])
     f1 = (sos[1, 0], sos[1, 1], sos[1, 2], sos[1, 4], sos[1, 5])
     f2 = (sos[2, 0], sos[2, 1], sos[2, 2], sos[2, 4], sos[2, 5])
     f3 = (sos[3, 0], sos[3, 1], sos[3, 2], sos[3, 4], sos[3, 5])
-    w0 = w1 = w2 = w3 = w4 = w5 = w6 = w7 = 0.0
-    held = 0.0
-    demand = 0.0
-    actuator = 0.0
-    previous_acceleration = 0.0
     countdown = 0
-    exact_sensing = is_exact(sensing)
-    with_accelerations = LAW_READS_ACCELERATION or not exact_sensing
-    ax = ay = 0.0
+    t = CHUNK
     for k in range(n_samples):
-        z = zs[k]
-        vz = vs[k]
+        if t == CHUNK:  # the next CHUNK steps of every lane's road, and one more sample
+            for s in range(CHUNK + 1):
+                ks = min(k + s, n_samples - 1)
+                for l in range(BLOCK):
+                    r = road_of_case[case[l]]
+                    ZB[s, l] = road_z[r, ks]
+                    VB[s, l] = road_v[r, ks]
+            t = 0
+        first = k == 0
+        for l in range(BLOCK):  # this step's road, where the lane loops below read it
+            WS[R_Z, l], WS[R_VZ, l] = ZB[t, l], VB[t, l]
+            WS[R_Z1, l], WS[R_V1, l] = ZB[t + 1, l], VB[t + 1, l]
+        control_now = countdown == 0
         if countdown == 0:
-            if k == 0:
-                actuator = level_1  # the first sample measures with the firm setting
-            if with_accelerations:  # as they are before this sample's demand acts
-                fd = damper_force(vx - vy, actuator, q, table)
-                ax, ay = accelerations(x, vx, y, vy, z, vz, fd, inv_m1, inv_m2, k1, k2, c2)
-            if exact_sensing:
-                m = exact_measure(x, vx, y, vy, z, ax, ay, soft, firm)
-            else:
-                m = measure(estimator, sensing, x, vx, y, vy, z, ax, ay, m1, m2, k2, soft, firm,
-                            i, k)
-            if LAW_ON_OFF:
-                raw = on_off_demand(law_switching(m, p), held, hysteresis)
-            else:
-                raw = law_demand(m, p)
-            held = raw if k == 0 else rate_limited(raw, held, max_change)
-            if k == 0:
-                ring[:] = held
             countdown = period_steps
         countdown -= 1
-        if delay_steps > 0:
-            slot = k % (delay_steps + 1)
-            ring[slot] = held
-            demand = ring[slot + 1 if slot < delay_steps else 0]
-        else:
-            demand = held
-        target = damper_target(demand, q)
-        if tau == 0.0 or k == 0:
-            actuator = target
-        v = vx - vy
-        fd = damper_force(v, actuator, q, table)
-        if DAMPER_HAS_RANGE and damper_out_of_range(v, q):
-            out_of_range += 1
-        ax, ay = accelerations(x, vx, y, vy, z, vz, fd, inv_m1, inv_m2, k1, k2, c2)
-        if k == 0:
-            previous_acceleration = ax
-        jerk = (ax - previous_acceleration) / dt
-        previous_acceleration = ax
-        opening = actuator if ACTUATOR_IS_OPENING else 0.0
-        tyre = k2 * (z - y) + c2 * (vz - vy)
-        # <summary>
-        accumulate(sums, squares, peaks, 0, ax)
-        # </summary>
-        if tyre <= -static_load[i]:
-            lift_off += 1
-        weighted, w0, w1 = biquad(f0, ax, w0, w1)
-        weighted, w2, w3 = biquad(f1, weighted, w2, w3)
-        weighted, w4, w5 = biquad(f2, weighted, w4, w5)
-        weighted, w6, w7 = biquad(f3, weighted, w6, w7)
-        weighted *= weighted
-        weighted_square += weighted
-        weighted_fourth += weighted * weighted
+        law_in_loop = control_now and exact_sensing and n_keep == 0
+        if control_now and not law_in_loop:
+            for l in range(BLOCK):
+                WS[R_HELD, l] = _sample_control_call(WS, l, tables[TABLE[l]], sensing,
+                                                     exact_sensing, estimators[l], case[l], k,
+                                                     first)
+        if delay_steps > 0 and not first:  # the demand acting now: HELD delay_steps steps ago
+            WS[R_DEMAND, :] = ring[(k + 1) % (delay_steps + 1)]
+        delayed = delay_steps > 0 and not first
         if n_keep > 0:
-            c = damper_coefficient(v, actuator, q, table)
-            # <signals>
-            values[0] = z
-            # </signals>
-            for j in range(n_keep):
-                histories[j, i, k] = values[keep[j]]
-        if k == n_samples - 1:
-            break
-        z1 = zs[k + 1]
-        v1 = vs[k + 1]
-        if integrator == EXACT:
-            mp = firm_map if actuator == level_1 else soft_map
-            nx = (mp[0] * x + mp[1] * vx + mp[2] * y + mp[3] * vy
-                  + mp[4] * z + mp[5] * vz + mp[6] * z1 + mp[7] * v1)
-            nvx = (mp[8] * x + mp[9] * vx + mp[10] * y + mp[11] * vy
-                   + mp[12] * z + mp[13] * vz + mp[14] * z1 + mp[15] * v1)
-            ny = (mp[16] * x + mp[17] * vx + mp[18] * y + mp[19] * vy
-                  + mp[20] * z + mp[21] * vz + mp[22] * z1 + mp[23] * v1)
-            nvy = (mp[24] * x + mp[25] * vx + mp[26] * y + mp[27] * vy
-                   + mp[28] * z + mp[29] * vz + mp[30] * z1 + mp[31] * v1)
-            x, vx, y, vy = nx, nvx, ny, nvy
-        else:
-            if tau > 0.0:
+            for l in range(min(BLOCK, n - b * BLOCK)):  # the block's real lanes
+                _record(WS, l, tables, TABLE, histories, keep, case[l], k, first, delayed, dt)
+        for l in range(BLOCK):
+            x, vx, y, vy, z, vz = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l], WS[R_Z, l], WS[R_VZ, l]
+            k1, k2, c2, inv_m1, inv_m2 = WS[R_CAR + 2, l], WS[R_CAR + 3, l], WS[R_CAR + 4, l], WS[R_INV_M1, l], WS[R_INV_M2, l]
+            q = _damper_vector(WS, l)
+            table = tables[TABLE[l]]
+            # the law, computed in every lane and kept where this step is a control sample
+            fresh = _sample_control(WS, l, table, sensing, True, estimators[0], 0, k, first)
+            held = fresh if law_in_loop else WS[R_HELD, l]
+            WS[R_HELD, l] = held
+            demand = WS[R_DEMAND, l] if delayed else held
+            target = damper_target(demand, q)
+            actuator = target if (WS[R_TAU, l] == 0.0 or first) else WS[R_ACTUATOR, l]
+            v = vx - vy
+            fd = damper_force(v, actuator, q, table)
+            if DAMPER_HAS_RANGE:
+                WS[R_OUT, l] += 1.0 if damper_out_of_range(v, q) else 0.0
+            ax, ay = accelerations(x, vx, y, vy, z, vz, fd, inv_m1, inv_m2, k1, k2, c2)
+            if TRACK_JERK:
+                jerk = 0.0 if first else (ax - WS[R_PREVIOUS, l]) / dt
+                WS[R_PREVIOUS, l] = ax
+            if WEIGHTED:
+                weighted, WS[R_WEIGHTING + 0, l], WS[R_WEIGHTING + 1, l] = biquad(f0, ax, WS[R_WEIGHTING + 0, l], WS[R_WEIGHTING + 1, l])
+                weighted, WS[R_WEIGHTING + 2, l], WS[R_WEIGHTING + 3, l] = biquad(f1, weighted, WS[R_WEIGHTING + 2, l], WS[R_WEIGHTING + 3, l])
+                weighted, WS[R_WEIGHTING + 4, l], WS[R_WEIGHTING + 5, l] = biquad(f2, weighted, WS[R_WEIGHTING + 4, l], WS[R_WEIGHTING + 5, l])
+                weighted, WS[R_WEIGHTING + 6, l], WS[R_WEIGHTING + 7, l] = biquad(f3, weighted, WS[R_WEIGHTING + 6, l], WS[R_WEIGHTING + 7, l])
+            static_load_l = WS[R_STATIC, l]
+            # <accumulate>
+            WS[R_ACC, l] += ax * ax
+            # </accumulate>
+            z1, v1 = WS[R_Z1, l], WS[R_V1, l]
+            if INTEGRATOR == EXACT:
+                firm = actuator == WS[R_LEVEL_1, l]
+                WS[R_X, l] = _exact_row(WS, 0, l, firm, x, vx, y, vy, z, vz, z1, v1)
+                WS[R_VX, l] = _exact_row(WS, 1, l, firm, x, vx, y, vy, z, vz, z1, v1)
+                WS[R_Y, l] = _exact_row(WS, 2, l, firm, x, vx, y, vy, z, vz, z1, v1)
+                WS[R_VY, l] = _exact_row(WS, 3, l, firm, x, vx, y, vy, z, vz, z1, v1)
+                WS[R_ACTUATOR, l] = actuator
+            else:
+                decay_half = WS[R_DECAY_HALF, l]
                 a_mid = target + (actuator - target) * decay_half
                 a_end = target + (actuator - target) * decay_half * decay_half
+                zm, vzm = hermite(z, vz, z1, v1, 0.5, dt)
+                h = 0.5 * dt
+                a1, b1 = ax, ay
+                x2, vx2, y2, vy2 = x + h * vx, vx + h * a1, y + h * vy, vy + h * b1
+                a2, b2 = accelerations(x2, vx2, y2, vy2, zm, vzm,
+                                       damper_force(vx2 - vy2, a_mid, q, table),
+                                       inv_m1, inv_m2, k1, k2, c2)
+                x3, vx3, y3, vy3 = x + h * vx2, vx + h * a2, y + h * vy2, vy + h * b2
+                a3, b3 = accelerations(x3, vx3, y3, vy3, zm, vzm,
+                                       damper_force(vx3 - vy3, a_mid, q, table),
+                                       inv_m1, inv_m2, k1, k2, c2)
+                x4, vx4, y4, vy4 = x + dt * vx3, vx + dt * a3, y + dt * vy3, vy + dt * b3
+                a4, b4 = accelerations(x4, vx4, y4, vy4, z1, v1,
+                                       damper_force(vx4 - vy4, a_end, q, table),
+                                       inv_m1, inv_m2, k1, k2, c2)
+                WS[R_X, l] = x + dt * (vx + dt * (a1 + a2 + a3) / 6.0)
+                WS[R_Y, l] = y + dt * (vy + dt * (b1 + b2 + b3) / 6.0)
+                WS[R_VX, l] = vx + dt * (a1 + 2 * a2 + 2 * a3 + a4) / 6.0
+                WS[R_VY, l] = vy + dt * (b1 + 2 * b2 + 2 * b3 + b4) / 6.0
+                WS[R_ACTUATOR, l] = a_end
+        if delay_steps > 0:  # this step's demand enters the delay line (every slot at first)
+            if first:
+                for s in range(delay_steps + 1):
+                    ring[s, :] = WS[R_HELD]
             else:
-                a_mid = actuator
-                a_end = actuator
-            zm, vzm = hermite(z, vz, z1, v1, 0.5, dt)
-            h = 0.5 * dt
-            a1, b1 = ax, ay
-            x2, vx2, y2, vy2 = x + h * vx, vx + h * a1, y + h * vy, vy + h * b1
-            a2, b2 = accelerations(x2, vx2, y2, vy2, zm, vzm,
-                                   _step_force(vx2 - vy2, a_mid, q, table),
-                                   inv_m1, inv_m2, k1, k2, c2)
-            x3, vx3, y3, vy3 = x + h * vx2, vx + h * a2, y + h * vy2, vy + h * b2
-            a3, b3 = accelerations(x3, vx3, y3, vy3, zm, vzm,
-                                   _step_force(vx3 - vy3, a_mid, q, table),
-                                   inv_m1, inv_m2, k1, k2, c2)
-            x4, vx4, y4, vy4 = x + dt * vx3, vx + dt * a3, y + dt * vy3, vy + dt * b3
-            a4, b4 = accelerations(x4, vx4, y4, vy4, z1, v1,
-                                   _step_force(vx4 - vy4, a_end, q, table),
-                                   inv_m1, inv_m2, k1, k2, c2)
-            x += dt * (vx + dt * (a1 + a2 + a3) / 6.0)
-            y += dt * (vy + dt * (b1 + b2 + b3) / 6.0)
-            vx += dt * (a1 + 2 * a2 + 2 * a3 + a4) / 6.0
-            vy += dt * (b1 + 2 * b2 + 2 * b3 + b4) / 6.0
-            actuator = a_end
-    for j in range(N_SUMMARY):
-        summary[i, j, 0] = sums[j] / n_samples
-        summary[i, j, 1] = math.sqrt(squares[j] / n_samples)
-        summary[i, j, 2] = peaks[j]
-    flags[i, FLAG_OUT_OF_RANGE] = out_of_range
-    comfort[i, 0] = math.sqrt(weighted_square / n_samples)
-    comfort[i, 1] = (weighted_fourth * dt) ** 0.25
-    comfort[i, 2] = lift_off / n_samples
+                ring[k % (delay_steps + 1), :] = WS[R_HELD]
+        t += 1
+    for l in range(BLOCK):
+        i = case[l]
+        if i != b * BLOCK + l:
+            continue
+        static_load_l = WS[R_STATIC, l]
+        # <finish>
+        summary[i, 0] = math.sqrt(WS[R_ACC, l] / n_samples)
+        # </finish>
+        flags[i, FLAG_OUT_OF_RANGE] = int(WS[R_OUT, l])
 
 
-@numba.njit(parallel=True, cache=True, fastmath={"contract"})
-def run_batch(integrator, car, law_parameters, control, timing, sensing, damper_parameters,
-              tables, table_of_case, levels, time_constant, maps, road_z, road_v, road_of_case,
-              initial_state, keep, histories, summary, flags, sos, static_load, comfort, dt):
+@numba.njit(parallel=True, cache=True)
+def run_batch(car, law_parameters, control, timing, sensing, damper_parameters, tables,
+              table_of_case, levels, time_constant, maps, road_z, road_v, road_of_case,
+              initial_state, keep, histories, summary, flags, sos, static_load, dt):
     """Advance every case of the batch over ``road_z.shape[1] - 1`` steps of ``dt`` [s].
 
-    integrator : EXACT or RK4
     car : (n, 5) m1 [kg], m2 [kg], k1 [N/m], k2 [N/m], c2 [N s/m]
     law_parameters : (n, n_p) the law's parameter vector per case
     control : (n, 2) hysteresis [switching unit] and largest demand change per sample [-]
@@ -239,13 +353,12 @@ def run_batch(integrator, car, law_parameters, control, timing, sensing, damper_
     road_z, road_v : (n_roads, n_steps + 1) road samples [m], [m/s]; road_of_case : (n,) int
     initial_state : (n, 4) [m, m/s, m, m/s]
     keep : (n_keep,) signal indices to record into histories (n_keep, n, n_steps + 1)
-    summary : (n, N_SUMMARY, 3) output: mean, RMS and peak of ``signals.SUMMARY_SIGNALS``
+    summary : (n, n_metrics) output: the kernel's streamed metrics, in its order
     flags : (n, N_FLAGS) output: counts of samples in trouble
     sos : (4, 6) comfort weighting filter at 1/dt; static_load : (n,) (m1 + m2) g [N]
-    comfort : (n, 3) output: a_w [m/s^2], VDV [m/s^1.75], tyre lift-off share [-]
     """
-    for i in numba.prange(car.shape[0]):
-        run_case(i, integrator, car, law_parameters, control, timing, sensing,
-                 damper_parameters, tables, table_of_case, levels, time_constant, maps, road_z,
-                 road_v, road_of_case, initial_state, keep, histories, summary, flags, sos,
-                 static_load, comfort, dt)
+    n_blocks = (car.shape[0] + BLOCK - 1) // BLOCK
+    for b in numba.prange(n_blocks):
+        run_block(b, car, law_parameters, control, timing, sensing, damper_parameters, tables,
+                  table_of_case, levels, time_constant, maps, road_z, road_v, road_of_case,
+                  initial_state, keep, histories, summary, flags, sos, static_load, dt)

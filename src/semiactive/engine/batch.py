@@ -20,7 +20,8 @@ from ..control.base import Controller
 from ..dampers import Damper
 from ..exceptions import IncompatibleComponentsError, ParameterError
 from ..roads.base import Road
-from ..signals import SIGNAL_INDEX, SIGNAL_NAMES
+from ..signals import (SIGNAL_INDEX, SIGNAL_NAMES, WEIGHTED_METRICS, all_metric_keys,
+                       summary_keys)
 from ..vehicle import STANDARD_GRAVITY, QuarterCar
 from .kernel import EXACT, RK4
 from .linear import eigenvalues
@@ -84,10 +85,17 @@ class Batch:
 
 
 def unique_rows(columns):
-    """Unique rows of stacked per-case columns and, for each case, its row index."""
+    """Unique rows of stacked per-case columns (in lexicographic order) and, for each case, its
+    row index; a lexicographic sort of the columns, much faster than ``np.unique(axis=0)``."""
     table = np.column_stack(columns)
-    unique, inverse = np.unique(table, axis=0, return_inverse=True)
-    return unique, inverse.reshape(-1)
+    if table.shape[0] == 0:
+        return table, np.zeros(0, dtype=np.int64)
+    order = np.lexsort(table.T[::-1])
+    ordered = table[order]
+    starts = np.concatenate([[True], np.any(ordered[1:] != ordered[:-1], axis=1)])
+    inverse = np.empty(table.shape[0], dtype=np.int64)
+    inverse[order] = np.cumsum(starts) - 1
+    return ordered[starts], inverse
 
 
 def broadcast(components: dict) -> Batch:
@@ -115,7 +123,7 @@ class RunPlan:
     car, damper, controller, road : the components as given
     batch : Batch; time : sample times [s]; dt : step [s]
     period_steps, delay_steps : control period and delay in steps
-    keep : names of the kept histories
+    keep : names of the kept histories; metrics : keys of the streamed summary metrics
     integrator : EXACT or RK4
     car_values : (n, 5) m1, m2, k1, k2, c2; law_parameters : (n, n_p)
     control : (n, 2) hysteresis and largest demand change per control sample
@@ -136,6 +144,7 @@ class RunPlan:
     period_steps: int
     delay_steps: int
     keep: tuple[str, ...]
+    metrics: tuple[str, ...]
     integrator: int
     car_values: np.ndarray
     law_parameters: np.ndarray
@@ -324,6 +333,24 @@ def kept_signals(signals):
     return tuple(dict.fromkeys(signals))
 
 
+def summary_metrics(summary, weighting):
+    """The summary metrics to stream (None: the default set of ``signals.summary_keys``)."""
+    if summary is None:
+        return summary_keys(weighting is not None)
+    if isinstance(summary, str) or not hasattr(summary, "__iter__"):
+        raise ParameterError(
+            f"simulate: `summary`={summary!r} must be a list of metric names, e.g. "
+            "['body_acceleration_rms'], or None for the default set")
+    keys = tuple(dict.fromkeys(summary))
+    for key in keys:
+        check_choice("simulate", "summary", key, all_metric_keys())
+        if key in WEIGHTED_METRICS and weighting is None:
+            raise ParameterError(
+                f"simulate: `summary` asks for {key!r} but `comfort_weighting` is None; give "
+                "a weighting (\"Wk\", \"Wd\" or \"Wf\") or leave the metric out")
+    return keys
+
+
 def initial_states(initial_state, batch, road):
     """Initial state of every case (n_cases, 4): at rest, given, or riding on the road."""
     if isinstance(initial_state, str) and initial_state == "road":
@@ -372,12 +399,13 @@ def _damper_arrays(batch, damper):
 
 
 def plan(car, damper, controller, road, *, duration, dt, signals, integrator, initial_state,
-         comfort_weighting) -> RunPlan:
+         comfort_weighting, summary=None) -> RunPlan:
     """Check a run and prepare its per-case arrays (see ``RunPlan``)."""
     check_types(car, damper, controller, road)
     dt, time = time_grid(road, duration, dt)
     period_steps, delay_steps = control_timing(controller, dt, float(time[-1]))
     keep = kept_signals(signals)
+    metrics_kept = summary_metrics(summary, comfort_weighting)
     components = {"car": car, "damper": damper, "controller": controller, "road": road}
     batch = broadcast(components)
     car_values = batch.columns([getattr(car, f) for f in CAR_FIELDS])
@@ -402,7 +430,7 @@ def plan(car, damper, controller, road, *, duration, dt, signals, integrator, in
         (car_values[:, 0] + car_values[:, 1]) * STANDARD_GRAVITY)
     return RunPlan(
         car=car, damper=damper, controller=controller, road=road, batch=batch, time=time, dt=dt,
-        period_steps=period_steps, delay_steps=delay_steps, keep=keep,
+        period_steps=period_steps, delay_steps=delay_steps, keep=keep, metrics=metrics_kept,
         integrator=integrator_code, car_values=car_values, law_parameters=law_parameters,
         control=np.ascontiguousarray(control), sensing=controller.sensing.vector(period),
         damper_parameters=damper_parameters, tables=tables,

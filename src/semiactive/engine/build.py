@@ -23,7 +23,7 @@ import uuid
 
 from .. import _compiled
 from ..dampers import Damper
-from ..signals import SIGNAL_INDEX, SIGNALS, SUMMARY, SUMMARY_SIGNALS
+from ..signals import SIGNAL_INDEX, SIGNALS, metric
 
 _TEMPLATE = pathlib.Path(__file__).with_name("_kernel_template.py")
 _BLOCK = re.compile(r"^( *)# <(?P<name>\w+)>\n.*?^ *# </(?P=name)>\n", re.S | re.M)
@@ -84,6 +84,11 @@ def _header(law_class, on_off, damper_class, key):
 ACCELERATIONS = {"body_acceleration", "wheel_acceleration"}
 """Measurements the kernel computes at a control sample only for a law that reads them."""
 
+BLOCK = 16
+"""Cases advanced in lockstep by one kernel loop (a multiple of every vector width)."""
+CHUNK = 32
+"""Road samples per lane copied at a time into the block's L1-resident road buffer."""
+
 
 def reads_acceleration(law_class) -> bool:
     """Whether the kernel must give the law the accelerations at a control sample: when it
@@ -91,27 +96,79 @@ def reads_acceleration(law_class) -> bool:
     return not law_class.reads or bool(set(law_class.reads) & ACCELERATIONS)
 
 
-def _summary_lines():
-    expressions = [SIGNALS[name][2] for name in SUMMARY_SIGNALS]
-    lines = []
-    if any(re.search(r"\bc\b", e) for e in expressions):  # the coefficient, when summarised
-        lines.append("c = damper_coefficient(v, actuator, q, table)")
-    for j, name in enumerate(SUMMARY_SIGNALS):
-        function = "accumulate" if "mean" in SUMMARY[name] else "accumulate_square"
-        lines.append(f"{function}(sums, squares, peaks, {j}, {SIGNALS[name][2]})")
-    return lines
+def _words(text):
+    return set(re.findall(r"[A-Za-z_]\w*", text))
+
+
+def _substitute(expression, names):
+    return re.sub(r"[A-Za-z_]\w*", lambda m: names.get(m.group(0), m.group(0)), expression)
+
+
+def accumulators(metrics):
+    """The distinct (term, reduction) pairs the metrics stream, and each metric's index."""
+    pairs, index = [], []
+    for key in metrics:
+        _, _, term, reduction, _ = metric(key)
+        if (term, reduction) not in pairs:
+            pairs.append((term, reduction))
+        index.append(pairs.index((term, reduction)))
+    return pairs, index
+
+
+def _metric_lines(metrics):
+    """(header constants, accumulate lines, finish lines) of the streamed metrics."""
+    pairs, index = accumulators(metrics)
+    terms = " ".join(term for term, _ in pairs)
+    used = [name for name in SIGNALS if name in _words(terms)]
+    expressions = " ".join(SIGNALS[name][2] for name in used)
+    local = {"static_load": "static_load_l", **{name: f"signal_{name}" for name in used}}
+    accumulate = []
+    if "c" in _words(expressions):
+        accumulate.append("c = damper_coefficient(v, actuator, q, table)")
+    if "opening" in _words(expressions):
+        accumulate.append("opening = actuator if ACTUATOR_IS_OPENING else 0.0")
+    accumulate += [f"signal_{name} = {SIGNALS[name][2]}" for name in used]
+    for j, (term, reduction) in enumerate(pairs):
+        term = _substitute(term, local)
+        accumulate.append(f"WS[R_ACC + {j}, l] += {term}" if reduction == "sum"
+                          else f"WS[R_ACC + {j}, l] = max(WS[R_ACC + {j}, l], {term})")
+    finish = []
+    for o, key in enumerate(metrics):
+        final = metric(key)[4]
+        names = {"total": f"WS[R_ACC + {index[o]}, l]", "n": "n_samples", "sqrt": "math.sqrt",
+                 **local}
+        finish.append(f"summary[i, {o}] = {_substitute(final, names)}")
+    header = [f"N_ACCUMULATORS = {max(len(pairs), 1)}",
+              f"TRACK_JERK = {'jerk' in _words(expressions)}",
+              f"WEIGHTED = {'weighted' in _words(terms)}"]
+    return header, accumulate, finish
 
 
 def _signal_lines():
-    return [f"values[{index}] = {SIGNALS[name][2]}" for name, index in SIGNAL_INDEX.items()]
+    lines = []
+    for name, index in SIGNAL_INDEX.items():
+        lines.append(f"{'if' if index == 0 else 'elif'} keep[j] == {index}:")
+        lines.append(f"    histories[j, i, k] = {SIGNALS[name][2]}")
+    return lines
 
 
-def source(law_class, on_off, damper_class, key="") -> str:
-    """Python source of the kernel module for this pair (``key`` names it in ``REGISTRY``
-    when a class cannot be imported by name)."""
+def _tuple_lines(row, size):
+    items = ", ".join(f"WS[{row} + {j}, l]" for j in range(max(size, 1)))
+    return [f"return ({items},)"]
+
+
+def source(law_class, on_off, damper_class, integrator, metrics, n_p, n_q, block=BLOCK,
+           key="") -> str:
+    """Python source of the kernel module for this combination (``key`` names it in
+    ``REGISTRY`` when a class cannot be imported by name)."""
     text = _TEMPLATE.read_text()
-    blocks = {"header": _header(law_class, on_off, damper_class, key),
-              "summary": _summary_lines(), "signals": _signal_lines()}
+    metric_header, accumulate, finish = _metric_lines(metrics)
+    header = _header(law_class, on_off, damper_class, key) + [
+        f"INTEGRATOR = {int(integrator)}", f"BLOCK = {int(block)}", f"CHUNK = {CHUNK}",
+        f"N_P = {max(n_p, 1)}", f"N_Q = {max(n_q, 1)}", *metric_header]
+    blocks = {"header": header, "law_tuple": _tuple_lines("R_P", n_p),
+              "damper_tuple": _tuple_lines("R_Q", n_q), "signals": _signal_lines(),
+              "accumulate": accumulate, "finish": finish}
 
     def replace(match):
         indent = match.group(1)
@@ -127,14 +184,16 @@ def _identifier(cls):
 
 
 @functools.lru_cache(maxsize=None)
-def kernel(law_class, on_off, damper_class):
-    """The compiled ``run_batch`` of this (law class, on-off form, damper class)."""
+def kernel(law_class, on_off, damper_class, integrator, metrics, n_p, n_q, block=BLOCK):
+    """The compiled ``run_batch`` of this (law class, on-off form, damper class, integrator,
+    streamed metrics (a tuple of summary keys), law and damper vector lengths, block size)."""
+    variant = hashlib.sha256(repr((integrator, metrics, n_p, n_q, block, CHUNK)).encode())
     name = "_".join(["kernel", _identifier(law_class), "onoff" if on_off else "continuous",
-                     _identifier(damper_class)])
+                     _identifier(damper_class), variant.hexdigest()[:12]])
     directory = _compiled.CACHE_DIR / "kernels"
     directory.mkdir(parents=True, exist_ok=True)
     path = directory / f"{name}.py"
-    text = source(law_class, on_off, damper_class, name)
+    text = source(law_class, on_off, damper_class, integrator, metrics, n_p, n_q, block, name)
     if not path.exists() or path.read_text() != text:
         handle, temporary = tempfile.mkstemp(dir=directory, suffix=".tmp")
         with os.fdopen(handle, "w") as stream:

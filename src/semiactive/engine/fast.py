@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from ..exceptions import ParameterError
-from ..signals import SUMMARY_SIGNALS, STATISTICS
 from . import build
 from .batch import RunPlan, keep_indices, unique_rows
-from .kernel import COMFORT_METRICS, EXACT, N_FLAGS, FLAG_OUT_OF_RANGE, pad_sections
+from .kernel import EXACT, N_FLAGS, FLAG_OUT_OF_RANGE, pad_sections
 from .linear import exact_step_matrices
 
 HISTORY_MEMORY_LIMIT = 8 * 2**30
@@ -20,16 +20,25 @@ def _exact_maps(plan: RunPlan):
     n = plan.n_cases
     if plan.integrator != EXACT:
         return np.zeros((n, 2, 32))
-    target = type(plan.damper).target_law
     rows, row_of_case = unique_rows([plan.damper_parameters[:, j]
                                      for j in range(plan.damper_parameters.shape[1])])
-    levels = np.array([[target(0.0, q), target(1.0, q)] for q in rows])
+    levels = _targets(type(plan.damper).target_law, np.ascontiguousarray(rows))
     coefficients = levels[row_of_case].reshape(-1)
     combos, combo_of_level = unique_rows([np.repeat(plan.car_values[:, j], 2)
                                           for j in range(5)] + [coefficients])
     phi, gain = exact_step_matrices(*combos.T, plan.dt)
     packed = np.concatenate([phi, gain], axis=-1).reshape(len(combos), 32)
     return np.ascontiguousarray(packed[combo_of_level].reshape(n, 2, 32))
+
+
+@numba.njit
+def _targets(target_law, rows):
+    """(n_rows, 2) actuator targets of the damper vectors ``rows`` at demand 0 and 1."""
+    out = np.empty((rows.shape[0], 2))
+    for r in range(rows.shape[0]):
+        out[r, 0] = target_law(0.0, rows[r])
+        out[r, 1] = target_law(1.0, rows[r])
+    return out
 
 
 def road_table(plan: RunPlan):
@@ -40,9 +49,9 @@ def road_table(plan: RunPlan):
     return np.ascontiguousarray(z), np.ascontiguousarray(vz), road_of_case
 
 
-def prepare(plan: RunPlan):
-    """(the compiled kernel, its arguments, (histories, summary, comfort, flags) outputs) of
-    the batch: everything but the call itself."""
+def prepare(plan: RunPlan, block: int = build.BLOCK):
+    """(the compiled kernel, its arguments, (histories, summary, flags) outputs) of the batch:
+    everything but the call itself."""
     n = plan.n_cases
     samples = plan.time.size
     needed = len(plan.keep) * n * samples * 8
@@ -52,24 +61,25 @@ def prepare(plan: RunPlan):
             f"needs {needed / 2**30:.1f} GiB; keep fewer with signals=[...] (signals=[] keeps "
             "only the summary) or simulate fewer cases at a time")
     road_z, road_v, road_of_case = road_table(plan)
-    outputs = (np.empty((len(plan.keep), n, samples)),
-               np.empty((n, len(SUMMARY_SIGNALS), len(STATISTICS))),
-               np.empty((n, len(COMFORT_METRICS))), np.zeros((n, N_FLAGS), dtype=np.int64))
-    histories, summary, comfort, flags = outputs
-    kernel = build.kernel(type(plan.controller), plan.on_off, type(plan.damper))
-    arguments = (plan.integrator, plan.car_values, plan.law_parameters, plan.control,
+    outputs = (np.empty((len(plan.keep), n, samples)), np.empty((n, len(plan.metrics))),
+               np.zeros((n, N_FLAGS), dtype=np.int64))
+    histories, summary, flags = outputs
+    kernel = build.kernel(type(plan.controller), plan.on_off, type(plan.damper), plan.integrator,
+                          plan.metrics, plan.law_parameters.shape[1],
+                          plan.damper_parameters.shape[1], block)
+    arguments = (plan.car_values, plan.law_parameters, plan.control,
                  np.array([plan.period_steps, plan.delay_steps], dtype=np.int64), plan.sensing,
                  plan.damper_parameters, plan.tables, plan.table_of_case, plan.levels,
                  plan.time_constant, _exact_maps(plan), road_z, road_v, road_of_case,
                  plan.initial_state, keep_indices(plan.keep), histories, summary, flags,
-                 pad_sections(plan.sos), plan.static_load, comfort, plan.dt)
+                 pad_sections(plan.sos), plan.static_load, plan.dt)
     return kernel, arguments, outputs
 
 
-def run(plan: RunPlan):
-    """(histories (n_keep, n, n_samples), summary (n, N_SUMMARY, 3), comfort (n, 3),
-    flags (n, N_FLAGS)) of the batch."""
-    kernel, arguments, outputs = prepare(plan)
+def run(plan: RunPlan, block: int = build.BLOCK):
+    """(histories (n_keep, n, n_samples), summary (n, len(plan.metrics)), flags (n, N_FLAGS))
+    of the batch; ``block`` cases advance in lockstep (no result depends on it)."""
+    kernel, arguments, outputs = prepare(plan, block)
     kernel(*arguments)
     return outputs
 

@@ -1,8 +1,8 @@
 """Compiled building blocks of the batch kernel (``_kernel_template``, ``build``).
 
 Plain numba functions inlined into every generated kernel: the quarter car's accelerations,
-the cubic Hermite road, one section of the comfort weighting filter and the summary
-accumulators. The constants name the integrators and the flags the kernel counts.
+the cubic Hermite road and one section of the comfort weighting filter. The constants name
+the integrators and the flags the kernel counts.
 """
 
 from __future__ import annotations
@@ -10,23 +10,12 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from ..signals import SIGNALS, SUMMARY_SIGNALS
-
 EXACT = 0
 RK4 = 1
 
 N_COMFORT_SECTIONS = 4
 N_FLAGS = 1
 FLAG_OUT_OF_RANGE = 0  # samples where the damper left the range of its model (its table)
-
-COMFORT_METRICS = ("weighted_body_acceleration_rms", "weighted_body_acceleration_vdv",
-                   "tyre_lift_off_share")
-"""Streaming metrics of the ``comfort`` output, in order: ISO 2631-1 a_w [m/s^2] and VDV
-[m/s^1.75] of the frequency-weighted body acceleration, and the share of samples with the
-total tyre load F_stat + F_dyn <= 0 [-]."""
-
-N_SUMMARY = len(SUMMARY_SIGNALS)
-N_SIGNALS = len(SIGNALS)
 
 
 @numba.njit(inline="always")
@@ -55,22 +44,6 @@ def biquad(section, x, s0, s1):
     b0, b1, b2, a1, a2 = section
     y = b0 * x + s0
     return y, b1 * x - a1 * y + s1, b2 * x - a2 * y
-
-
-@numba.njit(inline="always")
-def accumulate_square(sums, squares, peaks, j, value):
-    """``accumulate`` without the running sum (for signals whose mean is not asked for)."""
-    squares[j] += value * value
-    magnitude = abs(value)
-    if magnitude > peaks[j]:
-        peaks[j] = magnitude
-
-
-@numba.njit(inline="always")
-def accumulate(sums, squares, peaks, j, value):
-    """Add one sample of summary signal ``j`` to its running sum, sum of squares and peak."""
-    sums[j] += value
-    accumulate_square(sums, squares, peaks, j, value)
 
 
 def pad_sections(sos):

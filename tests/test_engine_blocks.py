@@ -1,0 +1,105 @@
+"""The block kernel: no result depends on the block size or the number of threads, per-case
+roads stream as a shared road does, and the summary holds what was asked for, computed as the
+default run computes it."""
+
+import numba
+import numpy as np
+import pytest
+
+import semiactive as sa
+from semiactive.engine import batch, fast
+
+CAR = sa.parameter_set("goszczak2020")
+N = 37  # not a multiple of any block size: the last block has idle lanes
+
+
+def _plan(damper, law, road, summary=None, signals=("body_acceleration", "damping_demand")):
+    return batch.plan(CAR, damper, law, road, duration=1.5, dt=1e-3, signals=list(signals),
+                      integrator="auto", initial_state=None, comfort_weighting="Wk",
+                      summary=summary)
+
+
+CASES = {
+    "seed law, exact integrator": (sa.dampers.TwoState(c_min=22.0,
+                                                       c_max=np.linspace(1500, 3000, N)),
+                                   sa.control.SignSwitching()),
+    "skyhook, lagged continuous damper, period, delay, production sensing": (
+        sa.dampers.Continuous(c_min=100.0, c_max=np.linspace(1500, 3000, N),
+                              time_constant=0.01),
+        sa.control.Skyhook(period=2e-3, delay=3e-3,
+                           sensing=sa.control.Sensing.production(seed=3))),
+}
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_block_size_and_threads_change_no_bit(name):
+    damper, law = CASES[name]
+    plan = _plan(damper, law, sa.roads.Chirp(f_end=8.0))
+    reference = fast.run(plan)
+    threads = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        single = fast.run(plan)
+    finally:
+        numba.set_num_threads(threads)
+    other_block = fast.run(plan, block=8)
+    for got in (single, other_block):
+        for a, b in zip(reference, got):
+            np.testing.assert_array_equal(a, b)
+    assert np.all(np.isfinite(reference[1]))
+
+
+def test_per_case_roads_equal_the_same_roads_run_one_by_one():
+    amplitudes = np.linspace(0.01, 0.05, 5)
+    damper = sa.dampers.TwoState(c_min=22.0, c_max=2200.0)
+    law = sa.control.SignSwitching()
+    together = fast.run(_plan(damper, law, sa.roads.Chirp(amplitude=amplitudes)))
+    for i, amplitude in enumerate(amplitudes):
+        alone = fast.run(_plan(damper, law, sa.roads.Chirp(amplitude=amplitude)))
+        np.testing.assert_array_equal(together[0][:, i], alone[0][:, 0])
+        np.testing.assert_array_equal(together[1][i], alone[1][0])
+
+
+def test_a_chosen_summary_equals_the_default_summary_and_the_histories():
+    damper = sa.dampers.TwoState(c_min=22.0, c_max=np.linspace(1500, 3000, 5))
+    law = sa.control.SignSwitching()
+    road = sa.roads.Chirp(f_end=8.0)
+    default = sa.simulate(CAR, damper, law, road, duration=1.5, dt=1e-3)
+    chosen = ["weighted_body_acceleration_vdv", "body_jerk_rms", "wheel_acceleration_rms",
+              "damping_demand_mean"]
+    picked = sa.simulate(CAR, damper, law, road, duration=1.5, dt=1e-3, summary=chosen)
+    assert list(picked.summary) == chosen
+    for key in ("weighted_body_acceleration_vdv", "body_jerk_rms"):
+        np.testing.assert_array_equal(picked.summary[key], default.summary[key])
+    wheel = default["wheel_acceleration"]
+    np.testing.assert_allclose(picked.summary["wheel_acceleration_rms"],
+                               np.sqrt(np.mean(wheel**2, axis=1)), rtol=1e-12)
+    np.testing.assert_allclose(picked.summary["damping_demand_mean"],
+                               np.mean(default["damping_demand"], axis=1), rtol=1e-12)
+    assert picked.summary.units["wheel_acceleration_rms"] == "m/s^2"
+
+
+def test_the_reference_solver_streams_the_same_chosen_summary():
+    damper = sa.dampers.TwoState(c_min=22.0, c_max=2200.0)
+    law = sa.control.SignSwitching()
+    road = sa.roads.Chirp(f_end=6.0)
+    chosen = ["body_acceleration_rms", "tyre_lift_off_share", "dynamic_tyre_load_ratio"]
+    fast_run = sa.simulate(CAR, damper, law, road, duration=1.5, dt=1e-3, summary=chosen)
+    reference = sa.simulate(CAR, damper, law, road, duration=1.5, dt=1e-3, summary=chosen,
+                            method="reference")
+    assert list(reference.summary) == chosen
+    assert reference.summary["body_acceleration_rms"][0] == pytest.approx(
+        fast_run.summary["body_acceleration_rms"][0], rel=5e-3)
+
+
+def test_an_unknown_or_impossible_metric_is_refused_with_the_fix():
+    damper = sa.dampers.Linear(2200.0)
+    law = sa.control.Passive()
+    road = sa.roads.Chirp()
+    with pytest.raises(sa.ParameterError, match=r"`summary`.*did you mean 'body_acceleration_rms'"):
+        sa.simulate(CAR, damper, law, road, duration=1.0, summary=["body_aceleration_rms"])
+    with pytest.raises(sa.ParameterError, match="comfort_weighting"):
+        sa.simulate(CAR, damper, law, road, duration=1.0, comfort_weighting=None,
+                    summary=["weighted_body_acceleration_rms"])
+    with pytest.raises(sa.ParameterError, match="list of metric names"):
+        sa.simulate(CAR, damper, law, road, duration=1.0, summary="body_acceleration_rms")
