@@ -8,9 +8,10 @@ it: the defaults below only make it valid Python.
 Cases run in blocks of ``BLOCK`` lanes advanced in lockstep (structure of arrays): the time
 loop is outside, and each phase of a step is one loop over the lanes with no branch that
 differs between lanes, which the compiler turns into vector instructions. Blocks run in
-parallel (``prange``); a block's lanes past the last case repeat the last case and are not
-written, so every lane runs the same instructions and no result depends on the block size or
-the number of threads. Per step:
+parallel (``prange``); lanes that fill a block repeat one of its cases and are not written,
+so every lane runs the same instructions and no result depends on the block size or the
+number of threads. The cases of a block share one damper table (``fast.lane_cases``), so that
+no array view is made inside the lane loops. Per step:
 
 - at a control sample (every ``period_steps`` steps, the same step for every lane) the
   sensing fills each lane's measurement tuple, the law gives its demand (an on-off law through
@@ -95,7 +96,7 @@ def _damper_vector(WS, l):
     # </damper_tuple>
 
 
-@numba.njit(inline="always")
+@numba.njit
 def _control(m, p, held, hysteresis, max_change, first):
     """The demand held after this control sample, from the measurement tuple ``m``."""
     if LAW_ON_OFF:
@@ -106,38 +107,43 @@ def _control(m, p, held, hysteresis, max_change, first):
 
 
 @numba.njit(inline="always")
-def _sample_control(WS, l, table, sensing, exact_sensing, estimator, case, k, first):
-    """The demand lane ``l`` holds after a control sample at step ``k``: the sensing fills the
-    measurement tuple (the accelerations as they are before this sample's demand acts), the
-    law gives its demand, the hysteresis and the rate limit apply."""
+def _exact_control(WS, l, table, first):
+    """The demand lane ``l`` holds after a control sample with exact sensing: the law's demand
+    from the model's values (the accelerations as they are before this sample's demand acts),
+    after the hysteresis and the rate limit."""
     x, vx, y, vy, z = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l], WS[R_Z, l]
-    m1, m2, k2 = WS[R_CAR, l], WS[R_CAR + 1, l], WS[R_CAR + 3, l]
     ax = ay = 0.0
-    if LAW_READS_ACCELERATION or not exact_sensing:
+    if LAW_READS_ACCELERATION:
         fd = damper_force(vx - vy, WS[R_ACTUATOR, l], _damper_vector(WS, l), table)
         ax, ay = accelerations(x, vx, y, vy, z, WS[R_VZ, l], fd, WS[R_INV_M1, l],
-                               WS[R_INV_M2, l], WS[R_CAR + 2, l], k2, WS[R_CAR + 4, l])
-    if exact_sensing:
-        m = exact_measure(x, vx, y, vy, z, ax, ay, WS[R_SOFT, l], WS[R_FIRM, l])
-    else:
-        m = measure(estimator, sensing, x, vx, y, vy, z, ax, ay, m1, m2, k2, WS[R_SOFT, l],
-                    WS[R_FIRM, l], case, k)
+                               WS[R_INV_M2, l], WS[R_CAR + 2, l], WS[R_CAR + 3, l],
+                               WS[R_CAR + 4, l])
+    m = exact_measure(x, vx, y, vy, z, ax, ay, WS[R_SOFT, l], WS[R_FIRM, l])
     return _control(m, _parameters(WS, l), WS[R_HELD, l], WS[R_HYSTERESIS, l],
                     WS[R_MAX_CHANGE, l], first)
 
 
-_sample_control_call = numba.njit(_sample_control.py_func)
-"""The same, compiled as a call: the separate control loop (sensing, histories) is not the
-hot path, and one inlined copy less shortens the compilation."""
+@numba.njit
+def _sensed_control(WS, l, table, sensing, estimator, case, k, first):
+    """As ``_exact_control`` through the sensing model ``sensing`` (noise, estimation), which
+    advances the lane's ``estimator``."""
+    x, vx, y, vy, z = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l], WS[R_Z, l]
+    m1, m2, k2 = WS[R_CAR, l], WS[R_CAR + 1, l], WS[R_CAR + 3, l]
+    fd = damper_force(vx - vy, WS[R_ACTUATOR, l], _damper_vector(WS, l), table)
+    ax, ay = accelerations(x, vx, y, vy, z, WS[R_VZ, l], fd, WS[R_INV_M1, l], WS[R_INV_M2, l],
+                           WS[R_CAR + 2, l], k2, WS[R_CAR + 4, l])
+    m = measure(estimator, sensing, x, vx, y, vy, z, ax, ay, m1, m2, k2, WS[R_SOFT, l],
+                WS[R_FIRM, l], case, k)
+    return _control(m, _parameters(WS, l), WS[R_HELD, l], WS[R_HYSTERESIS, l],
+                    WS[R_MAX_CHANGE, l], first)
 
 
 @numba.njit
-def _record(WS, l, tables, TABLE, histories, keep, i, k, first, delayed, dt):
+def _record(WS, l, table, histories, keep, i, k, first, delayed, dt):
     """Write the kept signals of lane ``l`` (case ``i``) at step ``k`` into ``histories``."""
     x, vx, y, vy, z, vz = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l], WS[R_Z, l], WS[R_VZ, l]
     k1, k2, c2 = WS[R_CAR + 2, l], WS[R_CAR + 3, l], WS[R_CAR + 4, l]
     q = _damper_vector(WS, l)
-    table = tables[TABLE[l]]
     demand = WS[R_DEMAND, l] if delayed else WS[R_HELD, l]
     target = damper_target(demand, q)
     actuator = target if (WS[R_TAU, l] == 0.0 or first) else WS[R_ACTUATOR, l]
@@ -177,7 +183,8 @@ def _exact_row(WS, r, l, firm, x, vx, y, vy, z, vz, z1, v1):
 @numba.njit(cache=True, fastmath={"contract"})
 def run_block(b, car, law_parameters, control, timing, sensing, damper_parameters, tables,
               table_of_case, levels, time_constant, maps, road_z, road_v, road_of_case,
-              initial_state, keep, histories, summary, flags, sos, static_load, dt):
+              initial_state, keep, histories, summary, flags, sos, static_load, dt, lane_case,
+              lane_writes):
     """Advance the cases of block ``b`` of the batch; arguments as ``run_batch``."""
     n = car.shape[0]
     n_samples = road_z.shape[1]
@@ -185,13 +192,12 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
     period_steps = timing[0]
     delay_steps = timing[1]
     exact_sensing = is_exact(sensing)
-    case = np.empty(BLOCK, np.int64)
-    for l in range(BLOCK):
-        case[l] = min(b * BLOCK + l, n - 1)
+    case = lane_case[b * BLOCK:(b + 1) * BLOCK]
+    writes = lane_writes[b * BLOCK:(b + 1) * BLOCK]
+    table = tables[table_of_case[case[0]]]  # one table per block (``fast.lane_cases``)
     n_p = law_parameters.shape[1]
     n_q = damper_parameters.shape[1]
     WS = np.zeros((ROWS, BLOCK))  # every per-lane value in one array: rows are named below
-    TABLE = np.empty(BLOCK, np.int64)
     ring = np.zeros((delay_steps + 1, BLOCK))
     estimators = np.zeros((BLOCK, N_ESTIMATOR))
     ZB = np.empty((CHUNK + 1, BLOCK))
@@ -215,7 +221,6 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
         WS[R_DECAY_HALF, l] = math.exp(-0.5 * dt / tau) if tau > 0.0 else 0.0
         WS[R_HYSTERESIS, l], WS[R_MAX_CHANGE, l] = control[i, 0], control[i, 1]
         WS[R_STATIC, l] = static_load[i]
-        TABLE[l] = table_of_case[i]
         for j in range(4):
             WS[R_X + j, l] = initial_state[i, j]
         WS[R_ACTUATOR, l] = WS[R_LEVEL_1, l]  # the first sample measures with the firm setting
@@ -245,22 +250,22 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
         law_in_loop = control_now and exact_sensing and n_keep == 0
         if control_now and not law_in_loop:
             for l in range(BLOCK):
-                WS[R_HELD, l] = _sample_control_call(WS, l, tables[TABLE[l]], sensing,
-                                                     exact_sensing, estimators[l], case[l], k,
-                                                     first)
+                WS[R_HELD, l] = (_exact_control(WS, l, table, first) if exact_sensing else
+                                 _sensed_control(WS, l, table, sensing, estimators[l], case[l],
+                                                 k, first))
         if delay_steps > 0 and not first:  # the demand acting now: HELD delay_steps steps ago
             WS[R_DEMAND, :] = ring[(k + 1) % (delay_steps + 1)]
         delayed = delay_steps > 0 and not first
         if n_keep > 0:
-            for l in range(min(BLOCK, n - b * BLOCK)):  # the block's real lanes
-                _record(WS, l, tables, TABLE, histories, keep, case[l], k, first, delayed, dt)
+            for l in range(BLOCK):
+                if writes[l]:
+                    _record(WS, l, table, histories, keep, case[l], k, first, delayed, dt)
         for l in range(BLOCK):
             x, vx, y, vy, z, vz = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l], WS[R_Z, l], WS[R_VZ, l]
             k1, k2, c2, inv_m1, inv_m2 = WS[R_CAR + 2, l], WS[R_CAR + 3, l], WS[R_CAR + 4, l], WS[R_INV_M1, l], WS[R_INV_M2, l]
             q = _damper_vector(WS, l)
-            table = tables[TABLE[l]]
             # the law, computed in every lane and kept where this step is a control sample
-            fresh = _sample_control(WS, l, table, sensing, True, estimators[0], 0, k, first)
+            fresh = _exact_control(WS, l, table, first)
             held = fresh if law_in_loop else WS[R_HELD, l]
             WS[R_HELD, l] = held
             demand = WS[R_DEMAND, l] if delayed else held
@@ -324,7 +329,7 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
         t += 1
     for l in range(BLOCK):
         i = case[l]
-        if i != b * BLOCK + l:
+        if not writes[l]:
             continue
         static_load_l = WS[R_STATIC, l]
         # <finish>
@@ -336,7 +341,8 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
 @numba.njit(parallel=True, cache=True)
 def run_batch(car, law_parameters, control, timing, sensing, damper_parameters, tables,
               table_of_case, levels, time_constant, maps, road_z, road_v, road_of_case,
-              initial_state, keep, histories, summary, flags, sos, static_load, dt):
+              initial_state, keep, histories, summary, flags, sos, static_load, dt, lane_case,
+              lane_writes):
     """Advance every case of the batch over ``road_z.shape[1] - 1`` steps of ``dt`` [s].
 
     car : (n, 5) m1 [kg], m2 [kg], k1 [N/m], k2 [N/m], c2 [N s/m]
@@ -356,9 +362,13 @@ def run_batch(car, law_parameters, control, timing, sensing, damper_parameters, 
     summary : (n, n_metrics) output: the kernel's streamed metrics, in its order
     flags : (n, N_FLAGS) output: counts of samples in trouble
     sos : (4, 6) comfort weighting filter at 1/dt; static_load : (n,) (m1 + m2) g [N]
+    lane_case : (n_blocks * BLOCK,) int - the case of each lane, blocks one after the other,
+        every block's cases sharing one table; lane_writes : (n_blocks * BLOCK,) bool - the
+        lane that writes its case's outputs (the others repeat a case to fill a block)
     """
-    n_blocks = (car.shape[0] + BLOCK - 1) // BLOCK
+    n_blocks = lane_case.shape[0] // BLOCK
     for b in numba.prange(n_blocks):
         run_block(b, car, law_parameters, control, timing, sensing, damper_parameters, tables,
                   table_of_case, levels, time_constant, maps, road_z, road_v, road_of_case,
-                  initial_state, keep, histories, summary, flags, sos, static_load, dt)
+                  initial_state, keep, histories, summary, flags, sos, static_load, dt, lane_case,
+                  lane_writes)

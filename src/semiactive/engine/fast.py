@@ -49,6 +49,19 @@ def road_table(plan: RunPlan):
     return np.ascontiguousarray(z), np.ascontiguousarray(vz), road_of_case
 
 
+def lane_cases(table_of_case, block):
+    """(lane_case, lane_writes) of the kernel: the cases in order, in blocks of ``block``
+    lanes whose cases share one table; a block that a table's cases do not fill repeats that
+    table's last case in lanes that do not write (int64 and bool arrays)."""
+    lanes, writes = [], []
+    for table in np.unique(table_of_case):
+        cases = np.flatnonzero(table_of_case == table)
+        fill = -cases.size % block
+        lanes += [cases, np.full(fill, cases[-1])]
+        writes += [np.ones(cases.size, bool), np.zeros(fill, bool)]
+    return np.concatenate(lanes).astype(np.int64), np.concatenate(writes)
+
+
 def prepare(plan: RunPlan, block: int = build.BLOCK):
     """(the compiled kernel, its arguments, (histories, summary, flags) outputs) of the batch:
     everything but the call itself."""
@@ -72,7 +85,8 @@ def prepare(plan: RunPlan, block: int = build.BLOCK):
                  plan.damper_parameters, plan.tables, plan.table_of_case, plan.levels,
                  plan.time_constant, _exact_maps(plan), road_z, road_v, road_of_case,
                  plan.initial_state, keep_indices(plan.keep), histories, summary, flags,
-                 pad_sections(plan.sos), plan.static_load, plan.dt)
+                 pad_sections(plan.sos), plan.static_load, plan.dt,
+                 *lane_cases(plan.table_of_case, block))
     return kernel, arguments, outputs
 
 

@@ -18,7 +18,7 @@ N_FLAGS = 1
 FLAG_OUT_OF_RANGE = 0  # samples where the damper left the range of its model (its table)
 
 
-@numba.njit(inline="always")
+@numba.njit
 def accelerations(x, vx, y, vy, z, vz, damper_force, inv_m1, inv_m2, k1, k2, c2):
     """Body and wheel accelerations [m/s^2] (seed Eqs. 2-5) with the damper force on the body
     ``damper_force`` [N]; inv_m1, inv_m2 are 1/m1, 1/m2 [1/kg]."""
@@ -26,7 +26,7 @@ def accelerations(x, vx, y, vy, z, vz, damper_force, inv_m1, inv_m2, k1, k2, c2)
     return suspension * inv_m1, (k2 * (z - y) + c2 * (vz - vy) - suspension) * inv_m2
 
 
-@numba.njit(inline="always")
+@numba.njit
 def hermite(z0, v0, z1, v1, theta, dt):
     """Cubic Hermite interpolant and its derivative at the fraction theta of the step."""
     t2 = theta * theta
@@ -38,7 +38,7 @@ def hermite(z0, v0, z1, v1, theta, dt):
     return z, dz
 
 
-@numba.njit(inline="always")
+@numba.njit
 def biquad(section, x, s0, s1):
     """One direct-form-II-transposed section (as scipy's sosfilt): (y, new s0, new s1)."""
     b0, b1, b2, a1, a2 = section
