@@ -34,7 +34,7 @@ CASES = {
 @pytest.mark.parametrize("name", CASES)
 def test_block_size_and_threads_change_no_bit(name):
     damper, law = CASES[name]
-    plan = _plan(damper, law, sa.roads.Chirp(f_end=8.0))
+    plan = _plan(damper, law, sa.roads.Chirp(end_frequency=8.0, sweep_rate=5.0))
     reference = fast.run(plan)
     threads = numba.get_num_threads()
     try:
@@ -63,14 +63,16 @@ def test_per_case_roads_equal_the_same_roads_run_one_by_one():
 def test_a_chosen_summary_equals_the_default_summary_and_the_histories():
     damper = sa.dampers.TwoState(c_min=22.0, c_max=np.linspace(1500, 3000, 5))
     law = sa.control.SignSwitching()
-    road = sa.roads.Chirp(f_end=8.0)
+    road = sa.roads.Chirp(end_frequency=8.0, sweep_rate=5.0)
     default = sa.simulate(CAR, damper, law, road, duration=1.5, dt=1e-3)
     chosen = ["weighted_body_acceleration_vdv", "body_jerk_rms", "wheel_acceleration_rms",
               "damping_demand_mean"]
     picked = sa.simulate(CAR, damper, law, road, duration=1.5, dt=1e-3, summary=chosen)
     assert list(picked.summary) == chosen
     for key in ("weighted_body_acceleration_vdv", "body_jerk_rms"):
-        np.testing.assert_array_equal(picked.summary[key], default.summary[key])
+        # another metric set is another compiled kernel: the same arithmetic, though the
+        # compiler may fuse a multiply-add differently (one rounding, ~1e-16)
+        np.testing.assert_allclose(picked.summary[key], default.summary[key], rtol=1e-14)
     wheel = default["wheel_acceleration"]
     np.testing.assert_allclose(picked.summary["wheel_acceleration_rms"],
                                np.sqrt(np.mean(wheel**2, axis=1)), rtol=1e-12)
@@ -82,7 +84,7 @@ def test_a_chosen_summary_equals_the_default_summary_and_the_histories():
 def test_the_reference_solver_streams_the_same_chosen_summary():
     damper = sa.dampers.TwoState(c_min=22.0, c_max=2200.0)
     law = sa.control.SignSwitching()
-    road = sa.roads.Chirp(f_end=6.0)
+    road = sa.roads.Chirp(end_frequency=6.0, sweep_rate=4.0)
     chosen = ["body_acceleration_rms", "tyre_lift_off_share", "dynamic_tyre_load_ratio"]
     fast_run = sa.simulate(CAR, damper, law, road, duration=1.5, dt=1e-3, summary=chosen)
     reference = sa.simulate(CAR, damper, law, road, duration=1.5, dt=1e-3, summary=chosen,
