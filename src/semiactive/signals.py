@@ -49,9 +49,6 @@ SIGNALS: dict[str, tuple[str, str, str]] = {
 SIGNAL_NAMES: tuple[str, ...] = tuple(SIGNALS)
 SIGNAL_INDEX: dict[str, int] = {name: i for i, name in enumerate(SIGNAL_NAMES)}
 
-STATISTICS: tuple[str, ...] = ("mean", "rms", "peak")
-"""Streamed statistics: the mean, the root mean square and the peak max |x| over the samples."""
-
 SUMMARY: dict[str, tuple[str, ...]] = {
     "body_acceleration": ("rms", "peak"),
     "body_displacement": ("rms", "peak"),

@@ -186,7 +186,6 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
               initial_state, keep, histories, summary, flags, sos, static_load, dt, lane_case,
               lane_writes):
     """Advance the cases of block ``b`` of the batch; arguments as ``run_batch``."""
-    n = car.shape[0]
     n_samples = road_z.shape[1]
     n_keep = keep.shape[0]
     period_steps = timing[0]
