@@ -1,6 +1,14 @@
 import pytest
+from hypothesis import HealthCheck, settings
 
 import semiactive as sa
+
+# Property-based tests: the same examples on every machine (a failure is reproducible), no
+# example database written into the checkout, no per-example deadline (the first example of a
+# test may compile a kernel), a bounded number of examples per test.
+settings.register_profile("semiactive", derandomize=True, database=None, deadline=None,
+                          max_examples=60, suppress_health_check=[HealthCheck.too_slow])
+settings.load_profile("semiactive")
 
 
 @pytest.fixture
