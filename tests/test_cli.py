@@ -27,8 +27,9 @@ def test_readme_example_runs():
 
 @pytest.fixture(scope="module")
 def paper(tmp_path_factory):
-    out = tmp_path_factory.mktemp("paper")
-    profile = out / "profile.csv"  # a made-up profile file: exercises the --profile path only
+    base = tmp_path_factory.mktemp("paper")
+    out = base / "out"  # a new folder: the command refuses to write among foreign files
+    profile = base / "profile.csv"  # a made-up profile file: exercises the --profile path only
     distance = np.arange(0.0, 400.0, 0.05)
     height = 5.0 * np.sin(2 * np.pi * distance / 7.0) + 2.0 * np.sin(2 * np.pi * distance / 1.3)
     profile.write_text("distance [m], height [mm]\n"
@@ -51,6 +52,15 @@ def test_paper_writes_figures_metrics_and_report(paper):
     html = (out / "report.html").read_text()
     assert "Verdict on the seed" in html and "<table>" in html
     assert any(f"holds for the whole record: {answer}" in stdout for answer in (True, False))
+
+
+def test_paper_lists_what_it_wrote_and_counts_only_those_figures(paper):
+    out, stdout = paper
+    manifest = json.loads((out / ".semiactive-run.json").read_text())
+    assert manifest["files"] == sorted(p.name for p in out.iterdir()
+                                       if p.name != ".semiactive-run.json")
+    figures = sum(name.endswith(".png") for name in manifest["files"])
+    assert f"metrics.json and {figures} figures" in stdout
 
 
 def test_paper_verdict_is_computed_from_the_runs(paper):
@@ -94,11 +104,11 @@ def test_paper_bad_option_gets_a_clear_error(tmp_path):
                                 str(tmp_path), "--c-min", "5000"], capture_output=True,
                                text=True)
     assert completed.returncode == 2
-    assert "`c_min`=5000.0 N s/m exceeds `c_max`" in completed.stderr
+    assert "`--c-min`=5000.0 N s/m exceeds `c_max`" in completed.stderr
     completed = subprocess.run([sys.executable, "-m", "semiactive.cli", "paper", "--out",
                                 str(tmp_path), "--valve-time", "-1"], capture_output=True,
                                text=True)
-    assert completed.returncode == 2 and "valve_time_constant" in completed.stderr
+    assert completed.returncode == 2 and "`--valve-time`=-1.0 s" in completed.stderr
 
 
 def test_glossary_names_every_signal_and_summary_key():

@@ -241,3 +241,94 @@ def test_generate_profile_checks_its_arguments():
         iso8608.band_variance(256e-6, 2.0, 1.0)
     with pytest.raises(ParameterError, match=r"did you mean 'C'"):
         iso8608.class_psd_level("c")
+
+
+def test_seeded_realisations_are_unchanged():
+    # stored numbers: the synthesis must give these bits for these arguments forever
+    _, height = iso8608.generate_profile(256e-6, 500.0, 0.05, seed=7)
+    assert height.size == 10001
+    assert height[[0, 1, 2500, 9999, 10000]].tolist() == [
+        0.000731137105088545, 0.0007891192171921548, -0.019939138782455092,
+        0.0005712836028831885, 0.0006620731543598346]
+    road = ISO8608(road_class="C", speed=20.0, length=300.0, seed=4)
+    time = np.array([0.0, 0.123, 7.5, 14.99])
+    assert road.displacement(time).tolist() == [
+        0.005931584552190838, 0.01671628970567443, 0.004977448994998496,
+        -0.00017920619812593062]
+    assert road.velocity(time).tolist() == [
+        0.42542728960271103, -0.023411768500516895, -0.3242079422062102, 0.2110132031263332]
+
+
+def test_a_road_too_long_to_synthesise_is_refused_up_front():
+    # 100,000 km for a 1 s run: refused at once with the length that is needed, not a
+    # MemoryError after a minute
+    with pytest.raises(ParameterError, match=r"`length`=100000000.0 m .*needs only length = "
+                                             r"v T .*use length <= 2.964e\+05 m"):
+        ISO8608(road_class="C", speed=25.0, length=1e8, seed=1)
+    with pytest.raises(ParameterError, match="PROFILE_MEMORY_LIMIT"):
+        iso8608.generate_profile(256e-6, 1e8, 0.05, seed=1)
+    ISO8608(length=2.9e5)   # under the budget: constructs (the profile is made when read)
+    with pytest.raises(ParameterError, match="1 GiB budget"):
+        ISO8608(length=3e5)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"length": 1e-300}, r"`length`=1e-300 m gives 1 profile samples.*at least 4"),
+    ({"length": 1e300}, r"`length`=1e\+300 m"),
+    ({"spacing": 5e-324}, r"`length`=2000.0 m at a spacing of 4.941e-324 m"),
+    ({"band": (1e-300, 2.83)}, r"`band`\[0\]=1e-300 cycles/m needs 4 / \(n_low spacing\)"),
+    ({"band": (1.0, 1e308)}, r"a lower `band`\[1\] allows one"),
+    ({"band": (1.0, 1.0 + 1e-12)}, "narrower than the frequency resolution"),
+    ({"band": (0.011, np.nan)}, r"band\[1\]"),
+    ({"band": "ab"}, r"band\[0\]"),
+    ({"speed": 1e300}, r"`speed`=1e\+300 m/s over heights of Gd\(n0\)"),
+    ({"speed": [25.0, 1e300]}, r"`speed`=1e\+300 m/s"),
+    ({"speed": 1e-320}, "`speed`=1e-320 m/s makes the 2000 m road last"),
+    ({"speed": 1j}, "speed"),
+    ({"gd_n0": 1e308}, r"`gd_n0`=1e\+308 m\^3 gives heights up to ~inf m"),
+    ({"gd_n0": 5e-324}, "underflow"),
+    ({"road_class": None}, "`road_class`=None is not a class letter"),
+    ({"road_class": np.array([1.0, 2.0])}, "is not a class letter"),
+    ({"seed": 2 ** 63}, "seed"),
+    ({"seed": 2 ** 70}, "seed"),
+    ({"seed": [1, [2]]}, "seed"),
+    ({"seed": "1"}, "seed"),
+])
+def test_extreme_parameters_are_refused_at_construction(kwargs, match):
+    with pytest.raises(ParameterError, match=match):
+        ISO8608(**kwargs)
+
+
+def test_extreme_psd_arguments_raise_parameter_errors():
+    with pytest.raises(ParameterError, match="waviness=1000.0"):
+        iso8608.band_variance(256e-6, 0.011, 2.83, waviness=1000.0)
+    with pytest.raises(ParameterError, match="waviness"):
+        iso8608.generate_profile(256e-6, 100.0, 0.05, 1, waviness=1000.0)
+    with pytest.raises(ParameterError, match="Gd.Omega0.*waviness"):
+        iso8608.angular_psd_level(256e-6, waviness=5000.0)
+    with pytest.raises(ParameterError, match=r"Gd\(n0\).*waviness"):
+        iso8608.spatial_psd_level(1e-5, waviness=5000.0)
+    with pytest.raises(ParameterError, match=r"Gd\(n\).*waviness"):
+        iso8608.displacement_psd(1e-3, 1.0, waviness=1000.0)
+    assert iso8608.displacement_psd(1e3, 1.0, waviness=1000.0) == 0.0   # harmless underflow
+    with pytest.raises(ParameterError, match="ratio beyond float64"):
+        iso8608.octave_bands((1e-300, 1e300))
+    with pytest.raises(ParameterError, match="PROFILE_MEMORY_LIMIT"):
+        iso8608.generate_profile(256e-6, 100.0, 0.05, 1, band=(1e-300, 2.83))
+    with pytest.raises(ParameterError, match="`seed` must be one integer"):
+        iso8608.generate_profile(256e-6, 100.0, 0.05, [1, 2])
+    with pytest.raises(ParameterError, match="`length` must be one number"):
+        iso8608.generate_profile(256e-6, [100.0, 200.0], 0.05, 1)
+    with pytest.raises(ParameterError, match="`gd_n0` must be one number"):
+        iso8608.band_variance([1e-4, 2e-4], 0.011, 2.83)
+
+
+@pytest.mark.parametrize("height, match", [
+    (np.r_[np.zeros(15), np.nan], "must be finite"),
+    (np.zeros(16) + 1e-3j, "arrays of real numbers"),
+    (["a"] * 16, "arrays of real numbers"),
+    (np.zeros(12), "same length >= 8"),
+])
+def test_estimates_refuse_profiles_that_mean_nothing(height, match):
+    with pytest.raises(ParameterError, match=match):
+        iso8608.estimate_class(0.05 * np.arange(16), height)

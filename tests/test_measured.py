@@ -179,3 +179,144 @@ def test_crg_errors(tmp_path):
         Measured.from_crg(bad, speed=5.0)
     with pytest.raises(ParameterError, match="speed"):
         Measured.from_crg(path, speed=-1.0)
+
+
+@pytest.mark.parametrize("distance, height, speed, match", [
+    ([0, 1, 2, 3], [0, 1j, 0, 0], 1.0, "`height` is complex"),
+    ([0, 1, 2, 3], np.zeros(4, dtype=complex), 1.0, "`height` is complex"),
+    (["0", "1", "2", "3"], [0, 0, 0, 0], 1.0, "`distance` holds str"),
+    ([0, 1, 2, 3], [True, False, True, False], 1.0, "`height` holds bool"),
+    ([0, [1, 2], 3, 4], [0, 0, 0, 0], 1.0, "`distance` holds object"),
+    (None, [0, 0, 0, 0], 1.0, "`distance` holds object"),
+    ([0, 1, 2, 3], [[0, 0, 0, 0]], 1.0, r"`height` has shape \(1, 4\)"),
+    ([0, 1, 2, 3], [0, np.inf, 0, 0], 1.0, r"`height`\[1\]=inf is not finite"),
+    ([-1e308, 0, 1e308, 1.5e308], [0, 0, 0, 0], 1.0, "length beyond float64"),
+    ([0, 1e-300, 1, 2], [0, 1, 0, 1], 1.0, "spline through the profile.*smallest step 1e-300"),
+    ([0, 1, 2, 3], [0, 1e308, -1e308, 0], 1.0, "check the units of `height`"),
+    ([0, 1, 2, 3], [0, 1, 0, 1], 1e300, r"`speed`=1e\+300 m/s drives the profile"),
+    ([0, 1, 2, 3], [0, 1, 0, 1], 1e-320, "`speed`=1e-320 m/s makes the 3 m profile last"),
+    ([0, 1, 2, 3], [0, 1, 0, 1], 1j, "`speed`"),
+])
+def test_arrays_that_mean_nothing_are_rejected(distance, height, speed, match):
+    with pytest.raises(ParameterError, match=match):
+        Measured(distance, height, speed)
+
+
+@pytest.mark.parametrize("time, match", [
+    (True, "`time`=True is not real numbers"),
+    (1j, "`time`=1j is not real numbers"),
+    ("0.5", "is not real numbers"),
+    ([0.0, [1.0]], "is not real numbers"),
+    ([0.5, np.nan], "time nan s is not a finite number"),
+    (-np.inf, "time -inf s is not a finite number"),
+])
+def test_bad_times_name_the_time(time, match):
+    road = Measured([0.0, 1.0, 2.0, 3.0], [0.0, 0.1, 0.0, 0.1], speed=1.0)
+    for evaluate in (road.displacement, road.velocity):
+        with pytest.raises(ParameterError, match=match):
+            evaluate(time)
+
+
+def write(tmp_path, name, content: bytes):
+    path = tmp_path / name
+    path.write_bytes(content)
+    return path
+
+
+GOOD_ROWS = b"0, 1\n1, 2\n2, 3\n3, 4\n"
+HEADER = b"distance [m], height [mm]\n"
+
+
+def test_latin1_file_names_the_file_line_and_byte(tmp_path):
+    path = write(tmp_path, "latin.csv", HEADER + "# Straße\n".encode("latin-1") + GOOD_ROWS)
+    with pytest.raises(ParameterError, match=r"latin.csv, line 2: byte 32 \(0xdf\) is not "
+                                             r"UTF-8 text: save the file as UTF-8.*"
+                                             r"encoding='latin-1'"):
+        Measured.from_csv(path, speed=10.0)
+    road = Measured.from_csv(path, speed=10.0, encoding="latin-1")
+    np.testing.assert_allclose(road.height, [1e-3, 2e-3, 3e-3, 4e-3])
+
+
+@pytest.mark.parametrize("name, content, match", [
+    ("empty.csv", b"", "empty.csv: 0 data lines; a profile needs at least 4"),
+    ("header.csv", HEADER, "header.csv: 0 data lines"),
+    ("single.csv", HEADER + b"0, 1\n", "single.csv: 1 data line;"),
+    ("garbage.csv", b"\x00\x9f\xff\xfe" * 20, r"garbage.csv, line 1: byte 1 \(0x9f\)"),
+    ("utf16.csv", (HEADER + GOOD_ROWS).decode().encode("utf-16"), r"utf16.csv, line 1: byte 0"),
+    ("complex.csv", HEADER + b"0, 1\n1, 2+1j\n2, 3\n3, 4\n",
+     r"complex.csv, line 3: height '2\+1j' is not a number"),
+    ("inf.csv", HEADER + b"0, 1\n1, -inf\n2, 3\n3, 4\n", "inf.csv, line 3: height is '-inf'"),
+    ("huge.csv", HEADER + b"0, 1\n1, 1e999\n2, 3\n3, 4\n", "huge.csv, line 3: height is '1e999'"),
+    ("nan_distance.csv", HEADER + b"0, 1\nnan, 2\n2, 3\n3, 4\n",
+     "nan_distance.csv, line 3: distance is 'nan'"),
+    ("overflow.csv", b"distance [km], height [km]\n0, 1\n1, 1e306\n2, 3\n3, 4\n",
+     r"overflow.csv, line 3: height 1e\+306 km overflows float64 in m"),
+    ("crlf.csv", HEADER.replace(b"\n", b"\r\n") + b"0, 1\r\n1, 2\r\n2, x\r\n3, 4\r\n",
+     "crlf.csv, line 4: height 'x' is not a number"),
+    ("spline.csv", b"distance [m], height [m]\n0, 1e300\n1e-300, -1e300\n2, 0\n3, 4\n",
+     "spline.csv: Measured: the spline through the profile"),
+])
+def test_bad_file_contents_name_the_file(tmp_path, name, content, match):
+    path = write(tmp_path, name, content)
+    with pytest.raises(ParameterError, match=match):
+        Measured.from_csv(path, speed=10.0)
+
+
+def test_paths_that_are_no_profile_file(tmp_path):
+    with pytest.raises(ParameterError, match=r"missing.csv does not exist: check the path"):
+        Measured.from_csv(tmp_path / "missing.csv", speed=10.0)
+    with pytest.raises(ParameterError, match="is a directory, not a file"):
+        Measured.from_csv(tmp_path, speed=10.0)
+    with pytest.raises(ParameterError, match="`path`=3 is not a file path"):
+        Measured.from_csv(3, speed=10.0)
+    with pytest.raises(ParameterError, match="NUL character"):
+        Measured.from_csv("a\0b.csv", speed=10.0)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"delimiter": ""}, "`delimiter`='' must be a non-empty string"),
+    ({"delimiter": None}, "`delimiter`=None"),
+    ({"encoding": "rot13"}, "`encoding`='rot13' is not a text encoding"),
+    ({"encoding": "no-such-codec"}, "`encoding`='no-such-codec'"),
+    ({"encoding": None}, "`encoding`=None"),
+    ({"max_gap_ratio": [1.0, 2.0]}, "`max_gap_ratio` must be one number"),
+    ({"height_unit": ["mm"]}, r"`height_unit`: unit \['mm'\]"),
+    ({"speed": -1.0}, "`speed`=-1.0"),
+])
+def test_bad_reader_arguments_name_the_argument(tmp_path, kwargs, match):
+    path = write(tmp_path, "good.csv", HEADER + GOOD_ROWS)
+    with pytest.raises(ParameterError, match=match):
+        Measured.from_csv(path, **{"speed": 10.0, **kwargs})
+
+
+def test_crg_files_that_are_not_crg(tmp_path):
+    pytest.importorskip("pycrg")
+    for name, content in (("empty.crg", b""), ("text.crg", HEADER + GOOD_ROWS),
+                          ("garbage.crg", bytes(range(256)) * 4)):
+        with pytest.raises(ParameterError, match=rf"{name} is not a valid OpenCRG file"):
+            Measured.from_crg(write(tmp_path, name, content), speed=5.0)
+    with pytest.raises(ParameterError, match="missing.crg does not exist"):
+        Measured.from_crg(tmp_path / "missing.crg", speed=5.0)
+    with pytest.raises(ParameterError, match="is a directory"):
+        Measured.from_crg(tmp_path, speed=5.0)
+    path = tmp_path / "road.crg"
+    write_crg(path, mods={})
+    with pytest.raises(ParameterError, match="`lateral_offset` must be one number"):
+        Measured.from_crg(path, speed=5.0, lateral_offset=[0.0, 0.5])
+
+
+@pytest.mark.parametrize("key, value, match", [
+    ("reference_line_increment", "-0.25", "reference_line_increment = -0.25 must be > 0"),
+    ("reference_line_end_u", "-1.0", "reference_line_end_u = -1.0 must be greater"),
+    ("reference_line_start_u", "11.0", "must be greater than reference_line_start_u = 11.0"),
+])
+def test_crg_header_that_would_crash_opencrg_is_refused(tmp_path, key, value, match):
+    # OpenCRG's loader dies with a segmentation fault on these files instead of refusing them
+    path = tmp_path / "road.crg"
+    write_crg(path, mods={})
+    lines = [f"{key:26s}= {value}" if line.startswith(key) else line
+             for line in path.read_bytes().decode("latin-1").split("\n")]
+    path.write_bytes("\n".join(lines).encode("latin-1"))
+    with pytest.raises(ParameterError, match=rf"road.crg is not a valid OpenCRG file: in "
+                                             rf"\$ROAD_CRG, .*{match}"):
+        Measured.from_crg(path, speed=5.0)

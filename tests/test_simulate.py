@@ -244,7 +244,7 @@ def test_one_case_of_a_batch_is_a_result_of_its_own(car):
     assert second.summary["body_acceleration_rms"][0] == batch.summary[
         "body_acceleration_rms"][1]
     assert second.provenance["case_parameters"] == {"damper.c_max": 2400.0}
-    with pytest.raises(IndexError, match="outside the batch of 2"):
+    with pytest.raises(sa.ParameterError, match="outside the batch of 2"):
         batch.case(2)
 
 

@@ -1,7 +1,9 @@
 """Validation of numeric parameters shared by every component class.
 
 A parameter may be a scalar or an array (a batch of cases). Scalars are stored as ``float``,
-arrays as read-only ``float64`` ``ndarray``; every element must satisfy the rule.
+arrays as read-only ``float64`` ``ndarray``; every element must satisfy the rule, and, for a
+physical quantity, lie in its sensible range (``SENSIBLE``): values far outside it are typing
+mistakes that would otherwise overflow deep inside a run and be blamed on the step.
 """
 
 from __future__ import annotations
@@ -11,7 +13,7 @@ from collections.abc import Iterable
 
 import numpy as np
 
-from .exceptions import ParameterError
+from .exceptions import ParameterError, UnknownKeyError
 
 _RULES = {
     "positive": (lambda a: a > 0, "must be > 0"),
@@ -19,6 +21,32 @@ _RULES = {
     "finite": (lambda a: np.ones_like(a, dtype=bool), "must be finite"),
     "fraction": (lambda a: (a >= 0) & (a <= 1), "must lie in [0, 1]"),
 }
+
+
+SENSIBLE = {
+    "mass": (1e-3, 1e5, "kg", "a car's quarter body is 200-600 kg, its wheel 20-60 kg"),
+    "stiffness": (1.0, 1e10, "N/m", "car springs are 1e4-1e5 N/m, tyres 1e5-1e6 N/m"),
+    "damping": (0.0, 1e8, "N s/m", "car dampers are 1e2-1e4 N s/m"),
+    "force": (0.0, 1e8, "N", "a car's damper or actuator gives up to about 1e4 N"),
+    "time_constant": (0.0, 1e3, "s", "valves and actuators switch in 1-50 ms"),
+    "road_height": (0.0, 10.0, "m", "road steps, bumps and waves are below 0.5 m"),
+    "length": (1e-4, 1e5, "m", "from a pothole to a 100 km road"),
+    "diameter": (1e-4, 1.0, "m", "damper pistons are 20-60 mm across"),
+    "flow_rate": (1e-9, 1.0, "m^3/s", "damper valves pass 1e-4 to 1e-2 m^3/s"),
+    "pressure": (1.0, 1e9, "Pa", "damper valves work at 1e5 to 1e7 Pa"),
+    "density": (1.0, 2e4, "kg/m^3", "damper oils are 850-900 kg/m^3"),
+    "kinematic_viscosity": (1e-8, 1.0, "m^2/s", "damper oils are 1e-5 to 1e-4 m^2/s"),
+    "flow_number": (1e-3, 1e12, "-", "Amesim's default is 1000, the seed's 1e6"),
+    "pressure_fraction": (1e-6, 1e3, "-", "the seed's open bypass: 0.01"),
+    "suspension_speed": (1e-3, 100.0, "m/s", "suspension speeds stay below about 3 m/s"),
+    "speed": (1e-3, 1e3, "m/s", "cars drive at 1-70 m/s"),
+    "sweep_rate": (0.0, 1e6, "Hz/s", "the seed sweeps at 0.2 Hz/s"),
+    "frequency": (0.0, 1e6, "Hz", "ride and handling lie below 100 Hz"),
+    "time": (0.0, 1e8, "s", "a run lasts seconds to hours"),
+}
+"""Sensible magnitude range of each physical quantity: (smallest nonzero |value|, largest
+|value|, SI unit, what is usual). The ranges are wide (lab rigs, scale models and trucks fit);
+they only refuse values that mean a typing or unit mistake."""
 
 
 def _describe(value) -> str:
@@ -29,26 +57,21 @@ def _describe(value) -> str:
 
 
 def check_number(owner: str, name: str, value, rule: str = "finite", unit: str = "",
-                 fix: str = ""):
+                 fix: str = "", kind: str | None = None):
     """Validate one numeric parameter and return it as float or read-only float64 array.
 
     owner : str - class or function the parameter belongs to, for the message
     name : str - parameter name [-]
     value : float or array_like - the value given [unit]
     rule : str - one of "positive", "non_negative", "finite", "fraction"
-    unit : str - unit shown in the message
+    unit : str - unit shown in the message (default: the unit of ``kind``)
     fix : str - a hint appended to the message
+    kind : str or None - the physical quantity (a key of ``SENSIBLE``) whose range every
+        element's magnitude must lie in; None checks no range
     """
     where = f"{owner}: `{name}`"
-    if np.asarray(value).dtype == bool:
-        raise ParameterError(f"{where}={value!r} is a boolean, not a number: give a float"
-                             f"{' in ' + unit if unit else ''}")
-    try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(
-            f"{where}={value!r} is not a number: give a float{' in ' + unit if unit else ''}"
-            " or an array of floats") from None
+    unit = unit or (SENSIBLE[kind][2] if kind else "")
+    array = _as_float_array(where, value, unit)
     if array.size == 0:
         raise ParameterError(f"{where} is an empty array: give at least one value")
     bad_finite = ~np.isfinite(array)
@@ -65,6 +88,8 @@ def check_number(owner: str, name: str, value, rule: str = "finite", unit: str =
         raise ParameterError(
             f"{where}={_describe(value)}{' ' + unit if unit and array.ndim == 0 else ''} "
             f"{text}; the value {first!r} breaks it{hint}")
+    if kind is not None:
+        _check_range(where, value, array, kind)
     if array.ndim == 0:
         return float(array)
     array = np.array(array, dtype=float)
@@ -72,16 +97,77 @@ def check_number(owner: str, name: str, value, rule: str = "finite", unit: str =
     return array
 
 
+def _as_float_array(where, value, unit):
+    """``value`` as a float64 array, refusing booleans, complex numbers and non-numbers."""
+    in_unit = f" in {unit}" if unit else ""
+    if value is None:
+        raise ParameterError(f"{where} is None: give a number{in_unit}")
+    try:
+        kind = np.asarray(value).dtype.kind
+    except (TypeError, ValueError, OverflowError):
+        kind = "O"
+    if kind == "b":
+        raise ParameterError(f"{where}={value!r} is a boolean, not a number: give a float"
+                             f"{in_unit}")
+    if kind == "c":
+        raise ParameterError(f"{where}={_describe(value)} is complex: a physical parameter is "
+                             f"real; give its real value{in_unit} (e.g. abs(z) or z.real)")
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise ParameterError(
+            f"{where}={value!r} is not a number: give a float{in_unit} or an array of floats "
+            "within float range") from None
+
+
+def _check_range(where, value, array, kind):
+    """Refuse magnitudes outside the sensible range of ``kind`` (``SENSIBLE``)."""
+    low, high, unit, usual = SENSIBLE[kind]
+    magnitude = np.abs(array)
+    bad = (magnitude > high) | ((magnitude > 0) & (magnitude < low))
+    if np.any(bad):
+        first = array.flat[int(np.flatnonzero(bad)[0])].item()
+        allowed = f"{low:g} to {high:g}" if low > 0 else f"at most {high:g}"
+        raise ParameterError(
+            f"{where}={_describe(value)} holds {first!r} {unit}, outside the sensible range of "
+            f"a {kind.replace('_', ' ')} ({allowed} {unit} in magnitude; {usual}): check the "
+            f"value and its unit ({unit})")
+
+
+def check_shapes(owner: str, component, names) -> tuple[int, ...]:
+    """The broadcast shape of the fields ``names`` of ``component`` (its batch shape),
+    refusing shapes that do not broadcast together, as ``simulate`` would."""
+    shapes = {name: np.shape(getattr(component, name)) for name in names}
+    try:
+        return np.broadcast_shapes(*shapes.values())
+    except ValueError:
+        listed = ", ".join(f"`{k}` {v}" for k, v in shapes.items() if v)
+        raise ParameterError(
+            f"{owner}: the array fields do not broadcast together ({listed}); give them equal "
+            "shapes, or shapes like (n, 1) and (1, m) for a grid of cases") from None
+
+
 def check_choice(owner: str, name: str, value, choices: Iterable[str]) -> str:
     """Validate a string option against its allowed values, suggesting the closest one."""
     choices = list(choices)
-    if value in choices:
+    if isinstance(value, str) and value in choices:
         return value
     close = [c for c in choices if c.lower() == str(value).lower()] or \
         difflib.get_close_matches(str(value), choices, n=1)
     suggestion = f"; did you mean {close[0]!r}?" if close else ""
     raise ParameterError(
         f"{owner}: `{name}`={value!r} is not one of {choices}{suggestion}")
+
+
+def unknown_key(owner: str, what: str, key, known: Iterable[str], hint: str = ""):
+    """The ``UnknownKeyError`` for a name ``key`` that is not among ``known`` (a signal, a
+    metric), with the closest known name and the list (to raise)."""
+    known = list(known)
+    close = [k for k in known if k.lower() == str(key).lower()] or \
+        difflib.get_close_matches(str(key), known, n=1)
+    suggestion = f"; did you mean {close[0]!r}?" if close else ""
+    return UnknownKeyError(f"{owner}: no {what} {key!r}{suggestion}{hint} (known: "
+                           f"{', '.join(known)})")
 
 
 def check_keys(owner: str, given: Iterable[str], allowed: Iterable[str]) -> None:

@@ -1,27 +1,232 @@
-"""Command line: `semiactive paper --out DIR` and `semiactive compare --out DIR`."""
+"""Command line: `semiactive paper --out DIR` and `semiactive compare --out DIR`.
+
+Every option is checked before any work; a bad one ends the command with one line on stderr
+naming the option, the value, the rule and a fix, and exit code 2. The ranges come first and
+need nothing heavy (this module imports the studies, and with them numba, only inside the
+commands); the checks that need the study settings follow, then the output folder is claimed
+(``semiactive._output``: a new or empty folder, or one an earlier run wrote), then the study runs.
+"""
 
 from __future__ import annotations
 
 import argparse
-import pathlib
+import math
+import os
 import sys
+from typing import NamedTuple
 
-from . import __version__
+from . import __version__, _output
 from .exceptions import ParameterError
+
+KMH = 1.0 / 3.6
+"""One km/h in m/s [m/s]."""
+PROFILE_MIN_STEPS = 100
+"""Fewest steps of the ride study's run over a measured profile (as ``studies.ride``) [-]."""
+ISO_CASE_STEPS = 10**8
+"""Most speeds x seeds x steps of the ISO road batch of `compare` (its road samples alone
+are then 1.6 GB) [-]."""
+
+
+class Range(NamedTuple):
+    """The values a numeric option accepts: finite, from ``low`` to ``high``.
+
+    low, high : float - the bounds [unit]
+    unit : str - unit of the option, shown in messages [-]
+    why : str - the reason for the bounds, shown in messages [-]
+    example : str - a good value, offered as the fix [-]
+    open_low, open_high : bool - the bound itself is refused [-]
+    """
+
+    low: float
+    high: float
+    unit: str
+    why: str
+    example: str
+    open_low: bool = False
+    open_high: bool = False
+
+    def holds(self, value) -> bool:
+        """Whether a finite ``value`` lies within the bounds."""
+        above = self.low < value if self.open_low else self.low <= value
+        below = value < self.high if self.open_high else value <= self.high
+        return above and below
+
+    def describe(self) -> str:
+        """The bounds with the unit, e.g. "in [1e-05, 0.001] s", or ">= 1 s" without a top."""
+        unit = "" if self.unit == "-" else f" {self.unit}"
+        if self.high == math.inf:
+            return f"{'>' if self.open_low else '>='} {self.low:g}{unit}"
+        return (f"in {'(' if self.open_low else '['}{self.low:g}, {self.high:g}"
+                f"{')' if self.open_high else ']'}{unit}")
+
+
+PAPER_RANGES = {
+    "--c-min": Range(0.0, math.inf, "N s/m", "a damping coefficient, at most the seed's "
+                     "c_max", "22"),
+    "--dt": Range(1e-5, 1e-3, "s", "finer steps make a million or more steps per run, "
+                  "coarser ones no longer resolve the switching law and the 15.5 Hz wheel hop",
+                  "0.0005"),
+    "--valve-time": Range(0.0, 1.0, "s", "bypass valves switch in 1-50 ms; 0 is the ideal "
+                          "valve", "0.005"),
+    "--profile-speed": Range(1.0, 300.0, "km/h", "a road vehicle's speed", "60"),
+}
+"""Ranges of the numeric options of `paper`."""
+COMPARE_RANGES = {
+    "--speeds": Range(1.0, 300.0, "km/h", "road vehicle speeds", "30,60,90,120"),
+    "--seeds": Range(1, math.inf, "-", "a whole number of road realisations", "4"),
+    "--duration": Range(1.0, math.inf, "s", "a ride comfort index needs at least a second of "
+                        "road", "100"),
+    "--dt": Range(1e-5, 5e-3, "s", "finer steps make ten million steps per ISO run, coarser "
+                  "ones are too coarse for the ISO 2631-1 Wk weighting (200 Hz)", "0.001"),
+    "--soft-ratio": Range(0.0, 1.0, "-", "c_min is a share of the passive coefficient, below "
+                          "it", "0.25", open_low=True, open_high=True),
+    "--firm-ratio": Range(1.0, 100.0, "-", "c_max is a multiple of the passive coefficient, "
+                          "above it", "2", open_low=True),
+}
+"""Ranges of the numeric options of `compare` (``--speeds``: of each speed)."""
+
+
+def check_range(command: str, option: str, value, rule: Range):
+    """``value`` when it is finite and within ``rule``; else ParameterError naming the option.
+
+    command : str - the command, for the message [-]
+    option : str - the option, e.g. "--dt" [-]
+    value : float or int - the value given [rule.unit]
+    rule : Range - the values allowed [-]
+    """
+    if math.isfinite(value) and rule.holds(value):
+        return value
+    problem = (f"must be {rule.describe()}" if math.isfinite(value)
+               else "is not a finite number")
+    unit = "" if rule.unit == "-" else f" {rule.unit}"
+    raise ParameterError(f"{command}: `{option}`={value!r}{unit} {problem} ({rule.why}); "
+                         f"give e.g. {option} {rule.example}")
+
+
+def number_list(command: str, option: str, text: str, rule: Range) -> tuple[float, ...]:
+    """The comma-separated numbers of ``text``, each within ``rule`` [rule.unit]."""
+    try:
+        values = tuple(float(x) for x in str(text).split(",") if x.strip())
+    except ValueError:
+        values = ()
+    if not values:
+        raise ParameterError(f"{command}: `{option}`={text!r} must be a comma-separated list "
+                             f"of numbers [{rule.unit}], e.g. {option} {rule.example}")
+    return tuple(check_range(command, option, value, rule) for value in values)
+
+
+def check_whole_steps(command: str, option: str, dt: float, durations: dict) -> None:
+    """Refuse a step ``dt`` [s] that is not a whole number of steps in each of ``durations``
+    (description -> duration [s]), as ``simulate`` would, but naming the option."""
+    for name, duration in durations.items():
+        steps = duration / dt
+        if abs(steps - round(steps)) > 1e-9 * steps:
+            raise ParameterError(
+                f"{command}: `{option}`={dt!r} s is not a whole number of steps in {name} "
+                f"({duration!r} s / {dt!r} s = {steps:.10g}): give a step that divides it, "
+                f"e.g. {option} {duration / math.ceil(steps):.6g}")
+
+
+def check_readable_file(command: str, option: str, path: str) -> None:
+    """Refuse a path that is empty, missing, not a file or not readable."""
+    where = f"{command}: `{option}`={path!r}"
+    fix = "give the path of a CSV file (distance [m], height [mm]) or an OpenCRG .crg file"
+    if not path.strip():
+        raise ParameterError(f"{where} is empty: {fix}")
+    if not os.path.isfile(path):
+        problem = "is a folder" if os.path.isdir(path) else "does not exist"
+        raise ParameterError(f"{where} {problem}: {fix}")
+    try:
+        with open(path, "rb"):
+            pass
+    except OSError as error:
+        raise ParameterError(f"{where} cannot be read ({error.strerror}): {fix} you can "
+                             "read") from None
+
+
+def renamed(error: ParameterError, owner: str, command: str, options: dict) -> ParameterError:
+    """A settings class's error as the command line's: ``owner`` replaced by ``command`` and
+    each field (a key of ``options``) by its option."""
+    message = str(error).replace(f"{owner}: ", f"{command}: ")
+    for field, option in options.items():
+        message = message.replace(f"`{field}`", f"`{option}`")
+    return ParameterError(message)
+
+
+def build(command: str, cls, options: dict, **values):
+    """``cls(**values)``, its ParameterError naming the options (``options``: field -> option)."""
+    try:
+        return cls(**values)
+    except ParameterError as error:
+        raise renamed(error, cls.__name__, command, options) from None
+
+
+def check_profile(command: str, ride) -> None:
+    """Load the measured profile of ``ride`` (RideSettings) now, so that a malformed file,
+    one too short or too finely sampled for its speed fails before the study runs."""
+    from .engine.batch import MAX_STEPS, check_road_step
+    from .studies.ride import load_profile
+
+    where = f"{command}: `--profile`={ride.profile!r}"
+    try:
+        road = load_profile(ride.profile, ride.profile_speed, ride.profile_distance_unit,
+                            ride.profile_height_unit)
+    except (OSError, ValueError) as error:  # ParameterError, or a file that is not text
+        raise ParameterError(f"{where} is not a road profile: {error}") from None
+    speed = f"`--profile-speed`={ride.profile_speed / KMH:g} km/h"
+    steps = math.floor(road.natural_duration / ride.dt + 1e-9)
+    if not PROFILE_MIN_STEPS <= steps <= MAX_STEPS:
+        raise ParameterError(
+            f"{where} lasts {road.natural_duration:.4g} s at {speed}, {steps} steps of "
+            f"{ride.dt:g} s; the ride study needs {PROFILE_MIN_STEPS} to {MAX_STEPS:.0e}: use "
+            "another profile or speed")
+    try:
+        check_road_step(road, ride.dt)
+    except ParameterError as error:
+        raise ParameterError(f"{where} at {speed}: {error}; lower `--profile-speed` or give a "
+                             "less finely sampled profile") from None
+
+
+def claim_folder(command: str, args) -> _output.Claim:
+    """Claim the output folder ``args.out`` (see ``semiactive._output.claim``) and say when it
+    replaced an earlier run."""
+    claim = _output.claim(f"{command}: `--out`", args.out, args.command_line, __version__)
+    if claim.replaced:
+        print(f"{args.out}: replaced the earlier run (removed its {len(claim.removed)} "
+              "stale files)")
+    return claim
 
 
 def _paper(args) -> int:
+    command = "paper"
+    for option, rule in PAPER_RANGES.items():
+        check_range(command, option, getattr(args, option[2:].replace("-", "_")), rule)
+    if args.profile is not None:
+        check_readable_file(command, "--profile", args.profile)
+    _output.check_folder_name(f"{command}: `--out`", args.out)
+
     from .report.paper import write_paper
+    from .roads import Chirp
     from .studies.goszczak2020 import SeedSettings
     from .studies.hydraulic_seed import HydraulicSettings
     from .studies.ride import RideSettings
 
-    settings = SeedSettings(c_min=args.c_min, dt=args.dt)
-    hydraulic = HydraulicSettings(valve_time_constant=args.valve_time)
-    ride = RideSettings(profile=args.profile, profile_speed=args.profile_speed / 3.6)
-    output = write_paper(args.out, settings, hydraulic, ride)
+    settings = build(command, SeedSettings, {"c_min": "--c-min", "dt": "--dt"},
+                     c_min=args.c_min, dt=args.dt)
+    check_whole_steps(command, "--dt", settings.dt,
+                      {"the seed's sweep": Chirp().natural_duration,
+                       "the step run": settings.step_duration})
+    hydraulic = build(command, HydraulicSettings, {"valve_time_constant": "--valve-time"},
+                      valve_time_constant=args.valve_time)
+    ride = build(command, RideSettings, {}, profile=args.profile,
+                 profile_speed=args.profile_speed * KMH)
+    if ride.profile is not None:
+        check_profile(command, ride)
+    claim = claim_folder(command, args)
+    output = write_paper(claim.folder, settings, hydraulic, ride)
+    written = _output.record(claim.folder, args.command_line, __version__)
     verdict = output["metrics"]["claim"]
-    figures = len(list(pathlib.Path(args.out).glob("*.png")))
+    figures = sum(name.endswith(".png") for name in written)
     print(f"wrote {args.out}/report.html, metrics.json and {figures} figures")
     print(f"seed claim (>20 % lower peak body acceleration) holds for the whole record: "
           f"{verdict['holds_for_whole_record']} "
@@ -30,57 +235,60 @@ def _paper(args) -> int:
     return 0
 
 
-def _number_list(option, text, unit):
-    """A comma-separated list of positive numbers from the command line [unit]."""
-    try:
-        values = tuple(float(x) for x in str(text).split(",") if x.strip())
-    except ValueError:
-        values = ()
-    if not values or any(not v > 0 or v != v or v == float("inf") for v in values):
-        raise ParameterError(f"compare: `{option}`={text!r} must be a comma-separated list of "
-                             f"positive numbers [{unit}], e.g. 30,60,90,120")
-    return values
-
-
 def _compare(args) -> int:
+    command = "compare"
+    speeds = number_list(command, "--speeds", args.speeds, COMPARE_RANGES["--speeds"])
+    for option, rule in COMPARE_RANGES.items():
+        if option != "--speeds":
+            check_range(command, option, getattr(args, option[2:].replace("-", "_")), rule)
+    steps = args.duration / args.dt
+    if len(speeds) * args.seeds * steps > ISO_CASE_STEPS:
+        raise ParameterError(
+            f"{command}: the ISO road runs take {len(speeds)} `--speeds` x `--seeds`="
+            f"{args.seeds} x {steps:.3g} steps (`--duration`={args.duration:g} s / "
+            f"`--dt`={args.dt:g} s), more than {ISO_CASE_STEPS:.0e}: give fewer speeds or "
+            "seeds, a shorter duration or a larger step")
+    _output.check_folder_name(f"{command}: `--out`", args.out)
+
+    from .engine.batch import check_road_step
     from .parameter_sets import parameter_sets
     from .report.compare_section import write_report
     from .studies.compare import CompareSettings, run_study
     from .studies.compare_hysteresis import HysteresisSettings
+    from .studies.ride import iso_road
 
     cars = tuple(x.strip() for x in args.cars.split(",") if x.strip())
     known = list(parameter_sets())
     for car in cars or ("",):
         if car not in known:
-            raise ParameterError(f"compare: `--cars` names {car!r}, not a parameter set; "
+            raise ParameterError(f"{command}: `--cars` names {car!r}, not a parameter set; "
                                  f"choose from {', '.join(known)} (comma-separated)")
-    for option, value in (("--seeds", args.seeds),):
-        if value < 1:
-            raise ParameterError(f"compare: `{option}`={value} must be an integer >= 1")
-    for option, value in (("--duration", args.duration), ("--dt", args.dt),
-                          ("--soft-ratio", args.soft_ratio), ("--firm-ratio", args.firm_ratio)):
-        if not value > 0 or value == float("inf"):
-            raise ParameterError(f"compare: `{option}`={value} must be a positive number")
-    speeds = _number_list("--speeds", args.speeds, "km/h")
     hysteresis = HysteresisSettings(reference=not args.no_reference)
+    settings = build(command, CompareSettings,
+                     {field: f"--{field.replace('_', '-')}" for field in
+                      ("cars", "soft_ratio", "firm_ratio", "dt", "duration", "seeds", "speeds")},
+                     cars=cars, seeds=args.seeds, duration=args.duration, dt=args.dt,
+                     speeds=tuple(v * KMH for v in speeds), soft_ratio=args.soft_ratio,
+                     firm_ratio=args.firm_ratio, hysteresis=hysteresis)
+    check_whole_steps(command, "--dt", settings.dt,
+                      {"`--duration`": settings.duration,
+                       "the step and bump runs": settings.transient_duration})
     try:
-        settings = CompareSettings(cars=cars, seeds=args.seeds, duration=args.duration,
-                                   dt=args.dt, speeds=tuple(v / 3.6 for v in speeds),
-                                   soft_ratio=args.soft_ratio, firm_ratio=args.firm_ratio,
-                                   hysteresis=hysteresis)
-    except ParameterError as error:  # name the option, not the settings field
-        message = str(error).replace("CompareSettings: ", "compare: ")
-        for field in ("soft_ratio", "firm_ratio", "dt", "duration", "seeds", "speeds"):
-            message = message.replace(f"`{field}`", f"`--{field.replace('_', '-')}`")
-        raise ParameterError(message) from None
+        check_road_step(iso_road(settings.ride_settings(), max(settings.speeds), 1),
+                        settings.dt)
+    except ParameterError as error:
+        raise ParameterError(f"{command}: `--dt`={settings.dt:g} s with `--speeds` up to "
+                             f"{max(speeds):g} km/h: {error}") from None
+    claim = claim_folder(command, args)
     study = run_study(settings)
     timing = None
     if not args.no_timing:
         from .studies.control_timing import run_timing_study
         timing = run_timing_study()
-    metrics = write_report(args.out, study, timing)
+    metrics = write_report(claim.folder, study, timing)
+    written = _output.record(claim.folder, args.command_line, __version__)
     h = metrics["hysteresis"]
-    figures = len(list(pathlib.Path(args.out).glob("compare_*.png")))
+    figures = sum(name.endswith(".png") for name in written)
     print(f"wrote {args.out}/report.html, metrics.json and {figures} figures "
           f"({study.elapsed:.0f} s)")
     for finding in study.table.findings():
@@ -95,16 +303,27 @@ def _compare(args) -> int:
     return 0
 
 
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="semiactive", description=__doc__)
-    parser.add_argument("--version", action="version", version=f"semiactive {__version__}")
-    commands = parser.add_subparsers(dest="command", required=True)
+class _Parser(argparse.ArgumentParser):
+    """An argument parser that reports a bad command line in one line, exit code 2."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message}; see `{self.prog} --help`\n")
+
+
+def parser() -> argparse.ArgumentParser:
+    """The parser of the command line."""
+    top = _Parser(prog="semiactive", description=__doc__.split("\n", 1)[0])
+    top.add_argument("--version", action="version", version=f"semiactive {__version__}")
+    commands = top.add_subparsers(dest="command", required=True)
     paper = commands.add_parser("paper", help="reproduce the seed study into a folder")
-    paper.add_argument("--out", default="results/paper", help="output folder")
+    paper.add_argument("--out", default="results/paper",
+                       help="output folder: new, empty, or an earlier run's (its files are "
+                            "replaced)")
     paper.add_argument("--c-min", type=float, default=22.0,
                        help="soft damping of the semi-active damper, the seed's 'almost zero' "
                             "[N s/m] (default 22 = 1 %% of 2200)")
-    paper.add_argument("--dt", type=float, default=5e-4, help="simulation step [s]")
+    paper.add_argument("--dt", type=float, default=5e-4,
+                       help="simulation step [s], 1e-5 to 1e-3, dividing 5 s (default 0.0005)")
     paper.add_argument("--valve-time", type=float, default=0.005,
                        help="switching time constant of the hydraulic bypass valve [s] "
                             "(default 0.005; 0 = ideal valve)")
@@ -116,7 +335,9 @@ def main(argv=None) -> int:
     paper.set_defaults(run=_paper)
     comp = commands.add_parser("compare", help="compare every control law of the library "
                                "against passive on the chirp, step, bump and ISO roads")
-    comp.add_argument("--out", default="results/compare", help="output folder")
+    comp.add_argument("--out", default="results/compare",
+                      help="output folder: new, empty, or an earlier run's (its files are "
+                           "replaced)")
     comp.add_argument("--cars", default="goszczak2020,megane",
                       help="parameter sets, comma-separated (default goszczak2020,megane)")
     comp.add_argument("--speeds", default="30,60,90,120",
@@ -139,7 +360,15 @@ def main(argv=None) -> int:
                       help="leave out the control-timing study (sensing, controller period "
                            "and delay, neutral position, jerk-free switching; about 30 s)")
     comp.set_defaults(run=_compare)
-    args = parser.parse_args(argv)
+    return top
+
+
+def main(argv=None) -> int:
+    """Run the command line ``argv`` (default ``sys.argv[1:]``); returns the exit code (2 for
+    a bad input, its message on stderr)."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = parser().parse_args(argv)
+    args.command_line = ["semiactive", *argv]
     try:
         return args.run(args)
     except ParameterError as error:

@@ -30,7 +30,7 @@ import numpy as np
 
 from . import hydraulics
 from .chambers import ChamberModel
-from ._validation import check_choice, check_number
+from ._validation import check_choice, check_number, check_shapes
 from .exceptions import ParameterError
 
 _NO_TABLE = np.zeros((2, 2))
@@ -70,6 +70,9 @@ class Damper:
     reference_force_law: ClassVar = None
     coefficient_law: ClassVar = staticmethod(_viscous_coefficient)
     out_of_range_law: ClassVar = staticmethod(_always_in_range)
+    range_fields: ClassVar[tuple[str, ...]] = ()
+    """The fields that set ``coefficient_range`` most directly (named when the firmest
+    coefficient makes the step too large)."""
 
     def coefficient_range(self):
         """Softest and firmest damping coefficients (c_min, c_max) [N s/m], used to check the
@@ -111,9 +114,12 @@ class Damper:
 
 
 def _check_fields(owner, damper, rules):
-    for name, (rule, unit) in rules.items():
+    """Validate the fields named in ``rules`` ({name: (rule, kind)}) and that the batch
+    fields broadcast together."""
+    for name, (rule, kind) in rules.items():
         object.__setattr__(damper, name, check_number(owner, name, getattr(damper, name),
-                                                      rule, unit))
+                                                      rule, kind=kind))
+    check_shapes(owner, damper, damper.batch_fields)
 
 
 def _check_range(owner, damper):
@@ -141,12 +147,12 @@ class Linear(Damper):
     coefficient: float = 2200.0
 
     batch_fields: ClassVar[tuple[str, ...]] = ("coefficient",)
+    range_fields: ClassVar[tuple[str, ...]] = ("coefficient",)
     two_levels: ClassVar[bool] = True
     target_law: ClassVar = staticmethod(_linear_target)
 
     def __post_init__(self):
-        object.__setattr__(self, "coefficient", check_number(
-            "Linear", "coefficient", self.coefficient, "non_negative", "N s/m"))
+        _check_fields("Linear", self, {"coefficient": ("non_negative", "damping")})
 
     vector_fields: ClassVar[tuple[str, ...]] = ("coefficient",)
 
@@ -175,14 +181,16 @@ class TwoState(Damper):
     time_constant: float = 0.0
 
     batch_fields: ClassVar[tuple[str, ...]] = ("c_min", "c_max", "time_constant")
+    range_fields: ClassVar[tuple[str, ...]] = ("c_max",)
     controllable: ClassVar[bool] = True
     two_levels: ClassVar[bool] = True
     target_law: ClassVar = staticmethod(_two_state_target)
 
     def __post_init__(self):
-        _check_fields(type(self).__name__, self, {"c_min": ("non_negative", "N s/m"),
-                                                  "c_max": ("non_negative", "N s/m"),
-                                                  "time_constant": ("non_negative", "s")})
+        _check_fields(type(self).__name__, self, {"c_min": ("non_negative", "damping"),
+                                                  "c_max": ("non_negative", "damping"),
+                                                  "time_constant": ("non_negative",
+                                                                    "time_constant")})
         _check_range(type(self).__name__, self)
 
     vector_fields: ClassVar[tuple[str, ...]] = ("c_min", "c_max")
@@ -241,8 +249,8 @@ class Active(Damper):
     coefficient_law: ClassVar = staticmethod(_active_coefficient)
 
     def __post_init__(self):
-        _check_fields("Active", self, {"max_force": ("positive", "N"),
-                                       "time_constant": ("non_negative", "s")})
+        _check_fields("Active", self, {"max_force": ("positive", "force"),
+                                       "time_constant": ("non_negative", "time_constant")})
 
     def coefficient_range(self):
         return 0.0, 0.0
@@ -338,6 +346,7 @@ class Hydraulic(Damper):
         "piston_diameter", "rod_diameter", "flow_rate", "pressure_drop", "density",
         "kinematic_viscosity", "max_flow_coefficient", "critical_flow_number",
         "bypass_pressure_fraction", "leakage_fraction", "time_constant", "max_speed")
+    range_fields: ClassVar[tuple[str, ...]] = ("max_speed", "pressure_drop", "flow_rate")
     controllable: ClassVar[bool] = True
     linear_in_velocity: ClassVar[bool] = False
     actuator_is_opening: ClassVar[bool] = True
@@ -348,17 +357,18 @@ class Hydraulic(Damper):
     out_of_range_law: ClassVar = staticmethod(_hydraulic_out_of_range)
 
     def __post_init__(self):
-        rules = {"piston_diameter": ("positive", "m"), "rod_diameter": ("non_negative", "m"),
-                 "flow_rate": ("positive", "m^3/s"), "pressure_drop": ("positive", "Pa"),
-                 "density": ("positive", "kg/m^3"), "kinematic_viscosity": ("positive", "m^2/s"),
-                 "max_flow_coefficient": ("fraction", "-"),
-                 "critical_flow_number": ("positive", "-"),
-                 "bypass_pressure_fraction": ("positive", "-"),
-                 "leakage_fraction": ("fraction", "-"), "time_constant": ("non_negative", "s"),
-                 "max_speed": ("positive", "m/s")}
-        for name, (rule, unit) in rules.items():
-            object.__setattr__(self, name, check_number("Hydraulic", name, getattr(self, name),
-                                                        rule, unit))
+        _check_fields("Hydraulic", self, {
+            "piston_diameter": ("positive", "diameter"),
+            "rod_diameter": ("non_negative", "diameter"),
+            "flow_rate": ("positive", "flow_rate"), "pressure_drop": ("positive", "pressure"),
+            "density": ("positive", "density"),
+            "kinematic_viscosity": ("positive", "kinematic_viscosity"),
+            "max_flow_coefficient": ("fraction", None),
+            "critical_flow_number": ("positive", "flow_number"),
+            "bypass_pressure_fraction": ("positive", "pressure_fraction"),
+            "leakage_fraction": ("fraction", None),
+            "time_constant": ("non_negative", "time_constant"),
+            "max_speed": ("positive", "suspension_speed")})
         check_choice("Hydraulic", "sizing", self.sizing, SIZING_RULES)
         if np.any(np.asarray(self.max_flow_coefficient) == 0.0):
             raise ParameterError("Hydraulic: `max_flow_coefficient`=0 passes no flow; give a "

@@ -14,3 +14,16 @@ class IncompatibleComponentsError(ValueError):
 
 class SimulationError(RuntimeError):
     """A run went wrong in a way its inputs could not reveal beforehand."""
+
+
+class UnknownKeyError(ParameterError, KeyError):
+    """A name looked up in a mapping of the package (a signal, a metric) does not exist; a
+    ``KeyError`` too, so ``try: ... except KeyError`` keeps working."""
+
+    def __str__(self):
+        return str(self.args[0]) if self.args else ""
+
+
+class SemiactiveWarning(UserWarning):
+    """A run finished but its result is extrapolated or degenerate (``result.diagnostics``
+    says why); ``simulate(..., strict=True)`` raises ``SimulationError`` instead."""

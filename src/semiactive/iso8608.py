@@ -35,6 +35,12 @@ BOUNDS = ("lower", "mean", "upper")
 MIN_PERIOD_WAVELENGTHS = 4.0
 """``generate_profile`` builds a periodic profile at least this many longest wavelengths
 (1 / n_low) long, so the lowest in-band frequency is resolved to a quarter of itself [-]."""
+PROFILE_MEMORY_LIMIT = 2**30
+"""Largest memory the synthesis of one profile and its spline may take [bytes]; a profile
+needing more is refused before anything is allocated (at the default spacing about 300 km)."""
+PROFILE_BYTES_PER_SAMPLE = 160
+"""Peak memory per sample of the synthesis period [bytes]: about 40 for the inverse FFT and 150
+for the cubic spline through the profile (measured with tracemalloc, numpy 2.4, scipy 1.17)."""
 
 
 @dataclass(frozen=True)
@@ -79,7 +85,10 @@ def check_road_class(owner: str, road_class) -> str:
     road_class : str - the letter given [-]
     """
     letters = list(class_table())
-    if isinstance(road_class, str) and road_class.upper() in letters and road_class not in letters:
+    if not isinstance(road_class, str):
+        raise ParameterError(f"{owner}: `road_class`={road_class!r} is not a class letter: give "
+                             f"one of {letters} as a string, e.g. 'C'")
+    if road_class.upper() in letters and road_class not in letters:
         raise ParameterError(f"{owner}: `road_class`={road_class!r} is not one of {letters}; "
                              f"did you mean {road_class.upper()!r}?")
     return check_choice(owner, "road_class", road_class, letters)
@@ -137,7 +146,10 @@ def check_seed(owner: str, seed):
     owner : str - class or function the seed belongs to, for the message [-]
     seed : int or array of int - seed of numpy's default_rng [-]
     """
-    array = np.asarray(seed)
+    try:
+        array = np.asarray(seed)
+    except (TypeError, ValueError, OverflowError):
+        array = np.asarray(None)
     numeric = array.dtype != bool and (np.issubdtype(array.dtype, np.integer)
                                        or np.issubdtype(array.dtype, np.floating))
     if (not numeric or array.size == 0 or not np.all(np.isfinite(array))
@@ -162,7 +174,9 @@ def displacement_psd(spatial_frequency, gd_n0, waviness=ISO_WAVINESS):
                      "cycles/m")
     gd_n0 = check_number("displacement_psd", "gd_n0", gd_n0, "positive", "m^3")
     waviness = check_number("displacement_psd", "waviness", waviness, "positive")
-    return gd_n0 * (np.asarray(n) / REFERENCE_FREQUENCY) ** -waviness
+    with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+        psd = gd_n0 * (np.asarray(n) / REFERENCE_FREQUENCY) ** -waviness
+    return _representable("displacement_psd", psd, "Gd(n) [m^3]", "waviness", zero_ok=True)
 
 
 def angular_psd_level(gd_n0, waviness=ISO_WAVINESS):
@@ -173,7 +187,9 @@ def angular_psd_level(gd_n0, waviness=ISO_WAVINESS):
     waviness : float - w [-]
     """
     gd_n0 = check_number("angular_psd_level", "gd_n0", gd_n0, "positive", "m^3")
-    return gd_n0 * (2 * math.pi * REFERENCE_FREQUENCY) ** waviness / (2 * math.pi)
+    waviness = check_number("angular_psd_level", "waviness", waviness, "positive")
+    level = gd_n0 * (2 * math.pi * REFERENCE_FREQUENCY) ** waviness / (2 * math.pi)
+    return _representable("angular_psd_level", level, "Gd(Omega0) [m^3/rad]", "waviness")
 
 
 def spatial_psd_level(gd_omega0, waviness=ISO_WAVINESS):
@@ -185,7 +201,29 @@ def spatial_psd_level(gd_omega0, waviness=ISO_WAVINESS):
     """
     gd_omega0 = check_number("spatial_psd_level", "gd_omega0", gd_omega0, "positive",
                              "m^3/rad")
-    return gd_omega0 * (2 * math.pi) / (2 * math.pi * REFERENCE_FREQUENCY) ** waviness
+    waviness = check_number("spatial_psd_level", "waviness", waviness, "positive")
+    with np.errstate(divide="ignore", over="ignore", under="ignore"):
+        level = (gd_omega0 * (2 * math.pi)
+                 / np.float64(2 * math.pi * REFERENCE_FREQUENCY) ** waviness)
+    return _representable("spatial_psd_level", level, "Gd(n0) [m^3]", "waviness")
+
+
+def _representable(owner: str, value, what: str, culprit: str, zero_ok: bool = False):
+    """``value`` unless float64 could not hold it: ParameterError if an element is inf or NaN
+    (overflow) or, unless ``zero_ok``, 0 (underflow of a quantity that is > 0).
+
+    owner : str - function computing the value, for the message [-]
+    value : float or ndarray - the result [unit of what]
+    what : str - name and unit of the result, for the message [-]
+    culprit : str - the argument whose extreme value causes it [-]
+    zero_ok : bool - accept 0, where an underflow is harmless (a PSD far above its band) [-]
+    """
+    array = np.asarray(value)
+    if np.all(np.isfinite(array) & ((array > 0) | zero_ok)):
+        return float(array) if array.ndim == 0 else array
+    raise ParameterError(f"{owner}: {what} is not representable in float64 (it overflows to "
+                         f"inf or underflows to 0): use a moderate `{culprit}` (the ISO "
+                         "classes have 2)")
 
 
 def _psd_integral(gd_n0, n_low, n_high, waviness):
@@ -194,6 +232,30 @@ def _psd_integral(gd_n0, n_low, n_high, waviness):
         return gd_n0 * REFERENCE_FREQUENCY * np.log(n_high / n_low)
     return (gd_n0 * REFERENCE_FREQUENCY ** waviness
             * (n_high ** (1 - waviness) - n_low ** (1 - waviness)) / (1 - waviness))
+
+
+def check_variance(owner: str, gd_n0, n_low: float, n_high: float, waviness: float):
+    """Height variance of the PSD over [n_low, n_high] (as ``band_variance``, arguments
+    validated), or ParameterError if float64 cannot hold it: an extreme waviness or level over
+    a wide band overflows, or a tiny level underflows to 0 (a flat road) [m^2].
+
+    owner : str - class or function the profile belongs to, for the message [-]
+    gd_n0 : float or ndarray - PSD level at n0 [m^3]
+    n_low, n_high : float - band limits [cycles/m]
+    waviness : float - w [-]
+    """
+    try:
+        with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+            integral = _psd_integral(gd_n0, n_low, n_high, waviness)
+    except OverflowError:
+        integral = math.inf
+    if np.all(np.isfinite(integral) & (integral > 0)):
+        return integral
+    raise ParameterError(
+        f"{owner}: the height variance of Gd(n0)={gd_n0!r} m^3 with waviness={waviness!r} over "
+        f"{n_low!r} to {n_high!r} cycles/m is {integral!r} m^2 in float64 (overflow or "
+        "underflow): give Gd(n0) in m^3 (class C is 256e-6), a moderate `waviness` (the ISO "
+        "classes have 2) and a road `band`, e.g. (0.011, 2.83)")
 
 
 def band_variance(gd_n0, n_low, n_high, waviness=ISO_WAVINESS):
@@ -205,10 +267,19 @@ def band_variance(gd_n0, n_low, n_high, waviness=ISO_WAVINESS):
     n_high : float - upper band limit [cycles/m]
     waviness : float - w [-]
     """
-    gd_n0 = check_number("band_variance", "gd_n0", gd_n0, "positive", "m^3")
+    gd_n0 = _one_number("band_variance", "gd_n0", gd_n0, "m^3")
     n_low, n_high = check_band("band_variance", (n_low, n_high))
-    waviness = check_number("band_variance", "waviness", waviness, "positive")
-    return float(_psd_integral(gd_n0, n_low, n_high, waviness))
+    waviness = _one_number("band_variance", "waviness", waviness)
+    return float(check_variance("band_variance", gd_n0, n_low, n_high, waviness))
+
+
+def _one_number(owner: str, name: str, value, unit: str = "") -> float:
+    """``value`` checked by ``check_number`` as a positive float, refusing an array."""
+    number = check_number(owner, name, value, "positive", unit)
+    if np.ndim(number):
+        raise ParameterError(f"{owner}: `{name}` must be one number, not an array: compute "
+                             "one case at a time")
+    return number
 
 
 def octave_bands(band=DEFAULT_BAND) -> np.ndarray:
@@ -219,6 +290,9 @@ def octave_bands(band=DEFAULT_BAND) -> np.ndarray:
     band : tuple of 2 floats - (n_low, n_high) [cycles/m]
     """
     n_low, n_high = check_band("octave_bands", band)
+    if not math.isfinite(n_high / n_low):
+        raise ParameterError(f"octave_bands: `band`={band!r} spans a ratio beyond float64: "
+                             "give limits within 1e300 of each other, e.g. (0.011, 2.83)")
     count = max(1, round(math.log2(n_high / n_low)))
     return n_low * (n_high / n_low) ** (np.arange(count + 1) / count)
 
@@ -244,23 +318,22 @@ def generate_profile(gd_n0, length, spacing, seed, band=DEFAULT_BAND, waviness=I
     Returns (distance, height): sample positions from 0 [m] and road heights [m].
     """
     owner = "generate_profile"
-    gd_n0 = check_number(owner, "gd_n0", gd_n0, "positive", "m^3")
-    length = check_number(owner, "length", length, "positive", "m")
-    spacing = check_number(owner, "spacing", spacing, "positive", "m")
+    gd_n0 = _one_number(owner, "gd_n0", gd_n0, "m^3")
+    length = _one_number(owner, "length", length, "m")
+    spacing = _one_number(owner, "spacing", spacing, "m")
     seed = check_seed(owner, seed)
+    if np.ndim(seed):
+        raise ParameterError(f"{owner}: `seed` must be one integer, not an array: generate one "
+                             "profile at a time")
     n_low, n_high = check_band(owner, band)
-    waviness = check_number(owner, "waviness", waviness, "positive")
+    waviness = _one_number(owner, "waviness", waviness)
     if spacing * n_high >= 0.5:
         raise ParameterError(f"{owner}: `spacing`={spacing!r} m cannot resolve n_high={n_high} "
                              f"cycles/m (Nyquist): use spacing < {0.5 / n_high:.6g} m")
-    samples = math.ceil(length / spacing - 1e-9) + 1
-    period = max(samples, math.ceil(MIN_PERIOD_WAVELENGTHS / (n_low * spacing)))
-    resolution = 1.0 / (period * spacing)
-    harmonic = np.arange(math.ceil(n_low / resolution), math.floor(n_high / resolution) + 1)
-    if harmonic.size == 0:
-        raise ParameterError(f"{owner}: `band`={band!r} is narrower than the frequency "
-                             f"resolution {resolution:.3g} cycles/m of this profile: widen the "
-                             "band or lengthen the road")
+    check_variance(owner, gd_n0, n_low, n_high, waviness)
+    samples, period = synthesis_size(owner, length, spacing, n_low)
+    resolution, first, last = harmonic_range(owner, (n_low, n_high), period, spacing)
+    harmonic = np.arange(first, last + 1)
     frequency = harmonic * resolution
     edges = np.concatenate(([n_low], 0.5 * (frequency[1:] + frequency[:-1]), [n_high]))
     amplitude = np.sqrt(2.0 * _psd_integral(gd_n0, edges[:-1], edges[1:], waviness))
@@ -271,11 +344,87 @@ def generate_profile(gd_n0, length, spacing, seed, band=DEFAULT_BAND, waviness=I
     return spacing * np.arange(samples), height
 
 
+def synthesis_size(owner: str, length: float, spacing: float, n_low: float) -> tuple[int, int]:
+    """(samples, period) of the profile ``generate_profile`` synthesises: the samples from 0 to
+    the first multiple of ``spacing`` >= ``length``, and the FFT period, at least
+    MIN_PERIOD_WAVELENGTHS longest wavelengths; ParameterError, before anything is allocated,
+    if the period needs more memory than PROFILE_MEMORY_LIMIT.
+
+    owner : str - class or function the profile belongs to, for the message [-]
+    length : float - profile length, > 0 [m]
+    spacing : float - distance between samples, >= 0 (0 when 1 / (8 n_high) underflows) [m]
+    n_low : float - lower band limit, > 0 [cycles/m]
+    """
+    steps = length / spacing if spacing > 0 else math.inf
+    product = n_low * spacing
+    wavelengths = MIN_PERIOD_WAVELENGTHS / product if product > 0 else math.inf
+    if max(steps + 1.0, wavelengths) > PROFILE_MEMORY_LIMIT / PROFILE_BYTES_PER_SAMPLE:
+        raise ParameterError(_budget_message(owner, length, spacing, n_low, steps + 1.0,
+                                             wavelengths))
+    samples = math.ceil(steps - 1e-9) + 1
+    return samples, max(samples, math.ceil(wavelengths))
+
+
+def _budget_message(owner, length, spacing, n_low, samples, wavelengths) -> str:
+    """Why a profile of ``samples`` samples, on a period of at least ``wavelengths`` samples,
+    exceeds PROFILE_MEMORY_LIMIT, and what to change (arguments as ``synthesis_size``)."""
+    fitting = PROFILE_MEMORY_LIMIT / PROFILE_BYTES_PER_SAMPLE
+    period = max(samples, wavelengths)
+    head = (f"{owner}: synthesising this profile takes a period of {period:.3g} samples, "
+            f"~{PROFILE_BYTES_PER_SAMPLE * period / 2**30:.3g} GiB, over the "
+            f"{PROFILE_MEMORY_LIMIT / 2**30:g} GiB budget (iso8608.PROFILE_MEMORY_LIMIT): ")
+    coarser = "or a coarser `spacing` (a lower `band`[1] allows one: spacing <= 1 / (4 n_high))"
+    if samples >= wavelengths:
+        return head + (f"`length`={length!r} m at a spacing of {spacing:.4g} m is too long; a "
+                       "run of T s at speed v needs only length = v T (25 m for 1 s at 25 m/s)"
+                       f": use length <= {(fitting - 1) * spacing:.4g} m, {coarser}")
+    return head + (f"`band`[0]={n_low!r} cycles/m needs {MIN_PERIOD_WAVELENGTHS:g} / (n_low "
+                   f"spacing) samples: use band[0] >= "
+                   f"{MIN_PERIOD_WAVELENGTHS / (fitting * spacing):.3g} cycles/m, {coarser}")
+
+
+def harmonic_range(owner: str, band: tuple[float, float], period: int,
+                   spacing: float) -> tuple[float, int, int]:
+    """(resolution [cycles/m], first, last) of the synthesis: the harmonics first..last of the
+    period (its frequency resolution 1 / (period spacing)) that lie inside ``band``;
+    ParameterError if there are none.
+
+    owner : str - class or function the profile belongs to, for the message [-]
+    band : tuple of 2 floats - validated (n_low, n_high) [cycles/m]
+    period : int - FFT period [samples]
+    spacing : float - distance between samples [m]
+    """
+    n_low, n_high = band
+    resolution = 1.0 / (period * spacing)
+    if not resolution > 0:
+        raise ParameterError(f"{owner}: the synthesis period of {period} samples of "
+                             f"{spacing:.3g} m overflows float64: use a `band` and `spacing` of "
+                             "road scales, e.g. band=(0.011, 2.83) and spacing=None")
+    first, last = math.ceil(n_low / resolution), math.floor(n_high / resolution)
+    if last < first:
+        raise ParameterError(f"{owner}: `band`={band!r} is narrower than the frequency "
+                             f"resolution {resolution:.3g} cycles/m of this profile: widen the "
+                             "band or lengthen the road")
+    return resolution, first, last
+
+
 def _uniform_spacing(owner: str, distance, height) -> float:
-    distance = np.asarray(distance, dtype=float)
-    if distance.ndim != 1 or np.shape(height) != distance.shape or distance.size < 8:
+    """The spacing of an evenly spaced profile [m]; ParameterError unless ``distance`` and
+    ``height`` are 1-D arrays of >= 8 finite real numbers, ``distance`` evenly increasing."""
+    try:
+        given = np.asarray(distance), np.asarray(height)
+    except ValueError:   # a ragged nesting of sequences
+        given = np.asarray(None), np.asarray(None)
+    if any(array.dtype.kind not in "iuf" for array in given):   # complex would lose its imag
+        raise ParameterError(f"{owner}: `distance` and `height` must be arrays of real numbers "
+                             f"[m], not of {given[0].dtype.name} and {given[1].dtype.name}")
+    distance, height = (array.astype(float) for array in given)
+    if distance.ndim != 1 or height.shape != distance.shape or distance.size < 8:
         raise ParameterError(f"{owner}: `distance` and `height` must be 1-D arrays of the same "
-                             f"length >= 8, got shapes {distance.shape} and {np.shape(height)}")
+                             f"length >= 8, got shapes {distance.shape} and {height.shape}")
+    if not (np.all(np.isfinite(distance)) and np.all(np.isfinite(height))):
+        raise ParameterError(f"{owner}: `distance` and `height` must be finite: remove or "
+                             "repair the NaN or inf samples")
     steps = np.diff(distance)
     spacing = (distance[-1] - distance[0]) / (distance.size - 1)
     if spacing <= 0 or np.max(np.abs(steps - spacing)) > 1e-6 * spacing:

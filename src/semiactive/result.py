@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import math
+import operator
 from collections.abc import Mapping
 
 import numpy as np
 
+from ._validation import unknown_key
+from .exceptions import ParameterError, UnknownKeyError
 from .signals import SIGNALS, metric
 
 
@@ -35,8 +38,9 @@ class Summary(Mapping):
     def __getitem__(self, key):
         try:
             return self._values[key]
-        except KeyError:
-            raise KeyError(f"no summary metric {key!r}; available: {', '.join(self)}") from None
+        except (KeyError, TypeError):
+            raise unknown_key("summary", "metric", key, self,
+                              "; simulate(summary=[...]) streams others") from None
 
     def __iter__(self):
         return iter(self._values)
@@ -83,21 +87,39 @@ class Result:
         return tuple(self._signals)
 
     def __getitem__(self, name: str) -> np.ndarray:
-        if name == "time":
+        if isinstance(name, str) and name == "time":
             return self.time
-        if name in self._signals:
+        return self._kept(name)
+
+    def _kept(self, name) -> np.ndarray:
+        """The kept history ``name``, refusing a signal that was not kept or does not exist."""
+        if isinstance(name, str) and name in self._signals:
             return self._signals[name]
-        if name in SIGNALS:
-            raise KeyError(f"signal {name!r} was not kept; run simulate(..., signals=[{name!r}, "
-                           "...]) or signals=None to keep all")
-        raise KeyError(f"no signal {name!r}; signals are: {', '.join(SIGNALS)}")
+        if isinstance(name, str) and name in SIGNALS:
+            raise UnknownKeyError(f"Result: signal {name!r} was not kept; run simulate(..., "
+                                  f"signals=[{name!r}, ...]) or signals=None to keep all")
+        raise unknown_key("Result", "signal", name, SIGNALS)
+
+    def case_index(self, index) -> int:
+        """``index`` as the position of one case of the batch, from 0 (negative counts from the
+        end), refusing what is not an integer or outside the batch [-]."""
+        try:
+            position = operator.index(index)
+        except TypeError:
+            raise ParameterError(
+                f"Result: case `index`={index!r} is not an integer; give the case's position "
+                f"in the batch, 0 to {self.n_cases - 1}") from None
+        if not -self.n_cases <= position < self.n_cases:
+            raise ParameterError(
+                f"Result: case `index`={position} is outside the batch of {self.n_cases} "
+                f"case(s); give 0 to {self.n_cases - 1} (or -1 for the last)")
+        return position % self.n_cases
 
     def case(self, index: int) -> "Result":
         """The one case ``index`` of the batch as a Result of its own (histories (1, n_samples),
         summary of length 1, no swept coordinates)."""
-        if not -self.n_cases <= index < self.n_cases:
-            raise IndexError(f"case {index} is outside the batch of {self.n_cases} cases")
-        pick = slice(index, index + 1) if index != -1 else slice(-1, None)
+        index = self.case_index(index)
+        pick = slice(index, index + 1)
         one = Result.__new__(Result)
         one.time = self.time
         one._signals = {name: values[pick] for name, values in self._signals.items()}
@@ -150,4 +172,7 @@ class Result:
         """Plot the named signals of one case against time; returns the matplotlib Axes."""
         from .plotting import plot_signals
 
-        return plot_signals(self, names or ("body_acceleration",), case=case, ax=ax)
+        names = names or ("body_acceleration",)
+        for name in names:
+            self._kept(name)
+        return plot_signals(self, names, case=self.case_index(case), ax=ax)

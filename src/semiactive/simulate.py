@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import scipy.signal
 
@@ -12,7 +14,7 @@ from .dampers import Damper, Hydraulic
 from .engine import batch as batching
 from .engine import compressible, fast, reference
 from .engine.kernel import EXACT
-from .exceptions import SimulationError
+from .exceptions import ParameterError, SemiactiveWarning, SimulationError
 from .result import Result
 from .roads.base import Road
 from .signals import SIGNAL_INDEX, metrics_of_histories
@@ -51,19 +53,22 @@ def simulate(car: QuarterCar, damper: Damper, controller: Controller, road: Road
         (``semiactive.signals.all_metric_keys()``: any statistic of any signal, and the
         ``STREAMED`` metrics); None streams the default set (``signals.summary_keys``). The
         compiled engine computes only what is asked for [-]
-    strict : bool - raise SimulationError when the run reports trouble (``result.diagnostics``)
-        instead of returning it with the result
+    strict : bool - raise SimulationError when the run's result is extrapolated or degenerate
+        (``result.diagnostics``: a damper table overrun, a road that never reaches the car),
+        before running where the inputs show it; False returns the result with its diagnostics
+        and warns once (``SemiactiveWarning``)
 
     Any numeric parameter of a component may be an array: arrays broadcast (numpy rules) into
     a batch of cases that runs in one compiled call; ``result.batch_shape`` is their shape.
     """
     method = check_choice("simulate", "method", method, METHODS)
     if not isinstance(strict, bool):
-        from .exceptions import ParameterError
         raise ParameterError(f"simulate: `strict`={strict!r} must be True or False")
     plan = batching.plan(car, damper, controller, road, duration=duration, dt=dt,
                          signals=signals, integrator=integrator, initial_state=initial_state,
                          comfort_weighting=comfort_weighting, summary=summary)
+    if plan.diagnostics and strict:
+        raise SimulationError("simulate (strict): " + "; ".join(plan.diagnostics))
     chambered = isinstance(damper, Hydraulic) and damper.chambers is not None
     if chambered or method == "reference":
         solver = compressible if chambered else reference
@@ -73,13 +78,17 @@ def simulate(car: QuarterCar, damper: Damper, controller: Controller, road: Road
         histories, table, flags = fast.run(plan)
         diagnostics = fast.out_of_range_messages(flags, plan)
         integrator_name = "exact" if plan.integrator == EXACT else "rk4"
+    diagnostics = [*plan.diagnostics, *diagnostics]
     if diagnostics and strict:
-        raise SimulationError("; ".join(diagnostics))
+        raise SimulationError("simulate (strict): " + "; ".join(diagnostics))
     if not np.all(np.isfinite(table)):
         bad = int(np.flatnonzero(~np.isfinite(table).all(axis=1))[0])
         raise SimulationError(
             f"simulate: case {bad} produced non-finite values; reduce `dt` or check its "
             "parameters")
+    if diagnostics:
+        warnings.warn("semiactive.simulate: " + "; ".join(diagnostics), SemiactiveWarning,
+                      stacklevel=2)
     period = plan.period_steps * plan.dt
     event_located = method == "reference" and _event_located(plan)
     provenance = {

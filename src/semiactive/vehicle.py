@@ -13,7 +13,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from ._validation import check_number
+from ._validation import check_number, check_shapes
+from .exceptions import ParameterError
 
 STANDARD_GRAVITY = 9.80665
 """Standard acceleration of gravity [m/s^2]."""
@@ -42,14 +43,16 @@ class QuarterCar:
         "sprung_mass", "unsprung_mass", "spring_stiffness", "tyre_stiffness", "tyre_damping")
 
     def __post_init__(self):
-        rules = {"sprung_mass": ("positive", "kg"), "unsprung_mass": ("positive", "kg"),
-                 "spring_stiffness": ("positive", "N/m"), "tyre_stiffness": ("positive", "N/m"),
-                 "tyre_damping": ("non_negative", "N s/m")}
+        rules = {"sprung_mass": ("positive", "mass"), "unsprung_mass": ("positive", "mass"),
+                 "spring_stiffness": ("positive", "stiffness"),
+                 "tyre_stiffness": ("positive", "stiffness"),
+                 "tyre_damping": ("non_negative", "damping")}
         for field in fields(self):
-            rule, unit = rules[field.name]
-            value = check_number("QuarterCar", field.name, getattr(self, field.name), rule, unit,
-                                 fix=f"give a physical value in {unit}")
+            rule, kind = rules[field.name]
+            value = check_number("QuarterCar", field.name, getattr(self, field.name), rule,
+                                 kind=kind, fix="give a physical value")
             object.__setattr__(self, field.name, value)
+        check_shapes("QuarterCar", self, self.batch_fields)
 
     def natural_frequencies(self) -> tuple[np.ndarray | float, np.ndarray | float]:
         """Natural frequencies of the undamped two-mass system (body mode, wheel-hop mode) [Hz]."""
@@ -96,9 +99,10 @@ def gamt(car: QuarterCar, damping):
     car : QuarterCar - the vehicle
     damping : float or ndarray - suspension damping coefficient c1 [N s/m]
     """
-    omega_body, _ = undamped_natural_frequencies(
-        car.sprung_mass, car.unsprung_mass, car.spring_stiffness, car.tyre_stiffness)
-    return np.asarray(damping) / (2 * car.sprung_mass * omega_body)
+    omega_body = _body_frequency("gamt", car)
+    damping = check_number("gamt", "damping", damping, "non_negative", kind="damping",
+                           fix="give the suspension damping coefficient c1")
+    return damping / (2 * car.sprung_mass * omega_body)
 
 
 def damping_for_gamt(car: QuarterCar, relative_damping):
@@ -107,9 +111,21 @@ def damping_for_gamt(car: QuarterCar, relative_damping):
     car : QuarterCar - the vehicle
     relative_damping : float or ndarray - GAMT [-]
     """
+    omega_body = _body_frequency("damping_for_gamt", car)
+    relative_damping = check_number("damping_for_gamt", "relative_damping", relative_damping,
+                                    "non_negative", fix="give GAMT, e.g. 0.3")
+    return relative_damping * 2 * car.sprung_mass * omega_body
+
+
+def _body_frequency(owner, car):
+    """The lower undamped natural radian frequency w01 of ``car`` [rad/s], refusing what is not
+    a QuarterCar."""
+    if not isinstance(car, QuarterCar):
+        raise ParameterError(f"{owner}: `car`={car!r} is not a QuarterCar; give one, e.g. "
+                             'sa.parameter_set("goszczak2020")')
     omega_body, _ = undamped_natural_frequencies(
         car.sprung_mass, car.unsprung_mass, car.spring_stiffness, car.tyre_stiffness)
-    return np.asarray(relative_damping) * 2 * car.sprung_mass * omega_body
+    return omega_body
 
 
 def transmissibility(car: QuarterCar, damping, frequency) -> dict[str, np.ndarray]:

@@ -33,7 +33,7 @@ from typing import ClassVar
 import numba
 import numpy as np
 
-from .._validation import check_number
+from .._validation import check_number, check_shapes
 from ..exceptions import ParameterError
 from .sensing import Sensing
 
@@ -73,10 +73,10 @@ class Controller:
         name = type(self).__name__
         if self.period is not None:
             object.__setattr__(self, "period", _scalar(name, "period", check_number(
-                name, "period", self.period, "positive", "s",
+                name, "period", self.period, "positive", kind="time",
                 fix="give the control period in seconds, or None to run every step")))
         object.__setattr__(self, "delay", _scalar(name, "delay", check_number(
-            name, "delay", self.delay, "non_negative", "s",
+            name, "delay", self.delay, "non_negative", kind="time",
             fix="give the computation delay in seconds, 0 for none")))
         object.__setattr__(self, "hysteresis", _scalar(name, "hysteresis", check_number(
             name, "hysteresis", self.hysteresis, "non_negative", self.switching_unit)))
@@ -92,6 +92,7 @@ class Controller:
             raise ParameterError(
                 f"{name}: `sensing`={self.sensing!r} is not a sa.control.Sensing; give "
                 "sa.control.Sensing() (ideal) or sa.control.Sensing.production(seed=1)")
+        check_shapes(name, self, self.batch_fields)
 
     @property
     def on_off(self) -> bool:

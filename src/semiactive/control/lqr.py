@@ -30,7 +30,7 @@ import numba
 import numpy as np
 import scipy.linalg
 
-from .._validation import check_number
+from .._validation import check_number, check_shapes
 from ..exceptions import ParameterError
 from .base import Controller
 from .measurements import (
@@ -74,8 +74,20 @@ def lqr_design(car, acceleration_weight, deflection_weight, tyre_weight, force_w
     q = acceleration_weight * np.outer(c, c) + np.diag([deflection_weight, 0.0, tyre_weight, 0.0])
     n = acceleration_weight * c / m1
     r = acceleration_weight / m1**2 + force_weight
-    p = scipy.linalg.solve_continuous_are(a, b[:, None], q, np.array([[r]]), s=n[:, None])
-    gain = (b @ p + n) / r
+    try:
+        p = scipy.linalg.solve_continuous_are(a, b[:, None], q, np.array([[r]]), s=n[:, None])
+    except (ValueError, np.linalg.LinAlgError) as error:
+        p, reason = None, str(error).split(";")[0]
+    else:
+        reason = "the solution is not finite"
+    gain = None if p is None else (b @ p + n) / r
+    if gain is None or not np.all(np.isfinite(gain)):
+        raise ParameterError(
+            f"LQR: the weights `acceleration_weight`={acceleration_weight:g}, "
+            f"`deflection_weight`={deflection_weight:g}, `tyre_weight`={tyre_weight:g}, "
+            f"`force_weight`={force_weight:g} give no solution of the Riccati equation for "
+            f"this car ({reason}); give weights that penalise every state, of the defaults' "
+            "order (1, 1e4, 1e6, 0)")
     return LQRDesign(a, b, q, float(r), n, p, gain)
 
 
@@ -125,6 +137,7 @@ class _LQR(Controller):
                             ("tyre_weight", "1/s^4"), ("force_weight", "1/kg^2")):
             object.__setattr__(self, field, check_number(name, field, getattr(self, field),
                                                          "non_negative", unit))
+        check_shapes(name, self, self.batch_fields)
         if np.any(np.asarray(self.acceleration_weight) + np.asarray(self.force_weight) == 0.0):
             raise ParameterError(
                 f"{name}: `acceleration_weight` and `force_weight` are both 0: the force would "

@@ -100,12 +100,14 @@ class Sensing:
             if not isinstance(value, float):
                 raise ParameterError(f"Sensing: `{name}` must be one number, not an array")
             object.__setattr__(self, name, value)
-        noisy = max(self.deflection_noise, self.body_acceleration_noise,
-                    self.wheel_acceleration_noise) > 0.0
+        noises = {name: getattr(self, name) for name in
+                  ("deflection_noise", "body_acceleration_noise", "wheel_acceleration_noise")}
+        noisy = [name for name, value in noises.items() if value > 0.0]
         if noisy and self.mode != "production":
             raise ParameterError(
-                "Sensing: sensor noise is given with mode='ideal', whose measurements are "
-                "exact; use mode='production' (or Sensing.production(...))")
+                f"Sensing: `{noisy[0]}`={noises[noisy[0]]!r} is sensor noise, given with "
+                "`mode`='ideal', whose measurements are exact; use mode='production' (or "
+                "Sensing.production(...)), or no noise")
         if self.seed is not None and (isinstance(self.seed, bool) or not isinstance(
                 self.seed, (int, np.integer)) or self.seed < 0):
             raise ParameterError(f"Sensing: `seed`={self.seed!r} must be a non-negative int")

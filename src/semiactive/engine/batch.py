@@ -35,6 +35,11 @@ recorded signals must resolve the wheel hop)."""
 ROAD_SAMPLES_PER_PERIOD = 4
 """Fewest steps per period of the road's highest frequency: the engine's cubic-Hermite road
 (exact derivatives at the samples) is then within about 2 % in amplitude."""
+MAX_STEPS = 10**8
+"""Most steps of one run (its time grid alone is then 0.8 GB; 28 h at dt = 1 ms)."""
+MEMORY_LIMIT = 8 * 2**30
+"""Largest memory the arrays of a run over its time grid may take: the time grid, the distinct
+roads' samples and the kept histories [bytes]."""
 CAR_FIELDS = ("sprung_mass", "unsprung_mass", "spring_stiffness", "tyre_stiffness",
               "tyre_damping")
 
@@ -132,6 +137,7 @@ class RunPlan:
     levels : (n, 2) the damper's realised value at demand 0 and 1
     time_constant : (n,) [s]; initial_state : (n, 4); sos : comfort sections (m, 6)
     static_load : (n,) [N]; comfort_weighting : name or None
+    diagnostics : what the inputs reveal about the result before it runs (a degenerate run)
     """
 
     car: QuarterCar
@@ -159,6 +165,7 @@ class RunPlan:
     sos: np.ndarray
     static_load: np.ndarray
     comfort_weighting: str | None
+    diagnostics: tuple[str, ...] = ()
 
     @property
     def n_cases(self) -> int:
@@ -213,8 +220,10 @@ def check_types(car, damper, controller, road):
 
 
 def time_grid(road, duration, dt):
-    """(dt, sample times) of a run, refusing a duration that is not a whole number of steps."""
+    """(dt, sample times) of a run, refusing a step the road cannot bear, a duration that is not
+    a whole number of steps and a run of more than ``MAX_STEPS`` steps."""
     dt = check_number("simulate", "dt", dt, "positive", "s", fix="give a step such as 1e-3 s")
+    given = duration is not None
     if duration is None:
         duration = road.natural_duration
         if duration is None:
@@ -233,7 +242,16 @@ def time_grid(road, duration, dt):
         raise ParameterError(
             f"simulate: `dt`={dt} s is not smaller than `duration`={duration} s; use a step "
             f"of at most {duration / 100:g} s")
-    n_steps = round(duration / dt)
+    check_road_step(road, dt)
+    ratio = duration / dt
+    if not ratio <= MAX_STEPS:
+        source = ("`duration`" if given else
+                  f"`duration` (None: the {type(road).__name__} road's natural duration)")
+        raise ParameterError(
+            f"simulate: {source}={duration:g} s at `dt`={dt:g} s is {ratio:.3g} steps, more "
+            f"than the {MAX_STEPS:.0e} a run may take; simulate at most "
+            f"{MAX_STEPS * dt:.4g} s at this step (split a long run, or use a larger dt)")
+    n_steps = round(ratio)
     if abs(n_steps * dt - duration) > 1e-9 * duration:
         raise ParameterError(
             f"simulate: `duration`={duration} s is not a whole number of steps `dt`={dt} s; "
@@ -270,16 +288,26 @@ def control_timing(controller, dt, duration):
     return period, delay
 
 
-def check_step(combos, dt, integrator):
-    """Refuse a step too large for the fastest mode of any (car, coefficient) combination."""
+def check_step(combos, dt, integrator, damper):
+    """Refuse a step too large for the fastest mode of any (car, coefficient) combination,
+    naming the damper where its coefficient sets that mode."""
     lam = eigenvalues(*combos.T)
     magnitude = np.abs(lam).max()
     oscillation = np.abs(lam.imag).max() / (2 * np.pi)
     if integrator == RK4 and magnitude * dt > RK4_STABILITY_LIMIT:
         limit = RK4_STABILITY_LIMIT / magnitude
+        worst = combos[int(np.argmax(np.abs(lam).max(axis=-1)))]
+        undamped = np.abs(eigenvalues(*worst[:5], 0.0)).max()
+        cause, fix = "the car", ""
+        if undamped * dt <= RK4_STABILITY_LIMIT:
+            fields = ", ".join(f"`{f}`" for f in damper.range_fields)
+            cause = (f"the car with the damper's firmest coefficient, {worst[5]:.4g} N s/m "
+                     f"({type(damper).__name__}, set by {fields or 'its fields'})")
+            fix = ", or a softer damper"
         raise ParameterError(
-            f"simulate: `dt`={dt} s is too large for the fastest mode of the car "
-            f"(|lambda| = {magnitude:.4g} 1/s) with the RK4 integrator: use dt <= {limit:.3g} s")
+            f"simulate: `dt`={dt} s is too large for the fastest mode of {cause} "
+            f"(|lambda| = {magnitude:.4g} 1/s) with the RK4 integrator: use dt <= {limit:.3g} s"
+            f"{fix}")
     if oscillation * dt * SAMPLES_PER_PERIOD > 1.0:
         limit = 1.0 / (SAMPLES_PER_PERIOD * oscillation)
         raise ParameterError(
@@ -301,6 +329,37 @@ def check_road_step(road, dt):
             f"simulate: `dt`={dt} s is too large for the {type(road).__name__} road, which "
             f"excites up to {highest:.4g} Hz: use dt <= {limit:.3g} s "
             f"({ROAD_SAMPLES_PER_PERIOD} steps per period), or smooth the road")
+
+
+def road_diagnostics(road, duration):
+    """The diagnostic of a road that never reaches the car: it starts at or after the end of
+    the run ``duration`` [s] (in any case of the batch); empty when it does reach it."""
+    onset = np.asarray(road.onset)
+    late = onset >= duration
+    if not np.any(late):
+        return ()
+    where = "" if onset.ndim == 0 else f" in {int(np.sum(late))} of {late.size} road variants"
+    return (f"road: the {type(road).__name__} road starts at `{road.onset_field}`="
+            f"{float(np.max(onset)):g} s, not before the end of the run ({duration:g} s){where}: "
+            "it never reaches the car, which only shows its initial state; give a longer "
+            f"`duration` or an earlier `{road.onset_field}`",)
+
+
+def check_memory(batch, road, keep, samples):
+    """Refuse a run whose arrays over the time grid (the grid, the distinct roads' samples, the
+    kept histories) would exceed ``MEMORY_LIMIT``."""
+    roads = len(batch.distinct({"road": road})[0])
+    parts = {"the time grid": samples, f"{roads} distinct road(s)": 2 * roads * samples,
+             f"{len(keep)} kept signal(s) of {batch.size} case(s)": len(keep) * batch.size
+             * samples}
+    needed = 8 * sum(parts.values())
+    if needed > MEMORY_LIMIT:
+        largest = max(parts, key=parts.get)
+        raise ParameterError(
+            f"simulate: the run needs {needed / 2**30:.1f} GiB over its {samples} samples, most "
+            f"for {largest}; the limit is {MEMORY_LIMIT / 2**30:.0f} GiB: keep fewer signals "
+            "(signals=[] keeps only the summary), simulate fewer cases or a shorter duration "
+            "at a time")
 
 
 def choose_integrator(integrator, damper):
@@ -358,10 +417,11 @@ def initial_states(initial_state, batch, road):
         start = np.array([[v.displacement(0.0), v.velocity(0.0)] for (v,) in variants])
         return np.ascontiguousarray(start[road_of_case][:, [0, 1, 0, 1]])
     try:
-        state0 = np.zeros(4) if initial_state is None else np.asarray(initial_state, float)
-    except (TypeError, ValueError):
-        state0 = np.full(1, np.nan)
-    if state0.shape != (4,) or not np.all(np.isfinite(state0)):
+        state0 = np.zeros(4) if initial_state is None else check_number(
+            "simulate", "initial_state", initial_state)
+    except ParameterError:
+        state0 = None
+    if np.shape(state0) != (4,):
         raise ParameterError(
             f"simulate: `initial_state`={initial_state!r} must be 4 finite numbers "
             "[body displacement m, body velocity m/s, wheel displacement m, wheel velocity m/s] "
@@ -413,8 +473,8 @@ def plan(car, damper, controller, road, *, duration, dt, signals, integrator, in
     coefficients = batch.columns(damper.coefficient_range())
     combos, _ = unique_rows([np.repeat(car_values[:, j], 2) for j in range(5)]
                             + [coefficients.reshape(-1)])
-    check_step(combos, dt, integrator_code)
-    check_road_step(road, dt)
+    check_step(combos, dt, integrator_code, damper)
+    check_memory(batch, road, keep, time.size)
     sos = comfort_filter(comfort_weighting, dt)
     law_parameters = batch.per_case({"car": car, "controller": controller},
                                     lambda c, law: law.parameters(c))
@@ -437,7 +497,8 @@ def plan(car, damper, controller, road, *, duration, dt, signals, integrator, in
         table_of_case=table_of_case.astype(np.int64),
         levels=batch.columns(damper.levels()), time_constant=time_constant,
         initial_state=initial_states(initial_state, batch, road), sos=sos,
-        static_load=static_load, comfort_weighting=comfort_weighting)
+        static_load=static_load, comfort_weighting=comfort_weighting,
+        diagnostics=road_diagnostics(road, float(time[-1])))
 
 
 def keep_indices(keep):

@@ -5,15 +5,10 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from ..exceptions import ParameterError
 from . import build
 from .batch import RunPlan, keep_indices, unique_rows
 from .kernel import EXACT, N_FLAGS, FLAG_OUT_OF_RANGE, pad_sections
 from .linear import exact_step_matrices
-
-HISTORY_MEMORY_LIMIT = 8 * 2**30
-"""Largest memory the kept histories may take [bytes]."""
-
 
 def _exact_maps(plan: RunPlan):
     """(n, 2, 32) exact maps Phi | G for each case's actuator at target(0) and target(1)."""
@@ -67,12 +62,6 @@ def prepare(plan: RunPlan, block: int = build.BLOCK):
     everything but the call itself."""
     n = plan.n_cases
     samples = plan.time.size
-    needed = len(plan.keep) * n * samples * 8
-    if needed > HISTORY_MEMORY_LIMIT:
-        raise ParameterError(
-            f"simulate: keeping {len(plan.keep)} signals of {n} cases x {samples} samples "
-            f"needs {needed / 2**30:.1f} GiB; keep fewer with signals=[...] (signals=[] keeps "
-            "only the summary) or simulate fewer cases at a time")
     road_z, road_v, road_of_case = road_table(plan)
     outputs = (np.empty((len(plan.keep), n, samples)), np.empty((n, len(plan.metrics))),
                np.zeros((n, N_FLAGS), dtype=np.int64))

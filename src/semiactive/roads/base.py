@@ -21,6 +21,9 @@ class Road:
     """Base class of all roads; subclasses implement ``displacement`` and ``velocity``."""
 
     batch_fields: ClassVar[tuple[str, ...]] = ()
+    onset_field: ClassVar[str | None] = None
+    """The field holding the time the road first leaves zero height (a step's or a bump's
+    start); None for a road that moves from t = 0."""
 
     def _scalar(self):
         """This road, refusing to be evaluated while a batch field holds an array."""
@@ -45,6 +48,12 @@ class Road:
         """Highest frequency the road excites at the tyre [Hz] (float or array over the
         batch), which the simulation step must resolve; None for none beyond its breakpoints."""
         return None
+
+    @property
+    def onset(self):
+        """Time the road first leaves zero height [s] (float or array over the batch); a run
+        that ends before it never moves the car through the road."""
+        return 0.0 if self.onset_field is None else getattr(self, self.onset_field)
 
     @property
     def natural_duration(self) -> float | None:

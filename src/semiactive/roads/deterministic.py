@@ -11,13 +11,23 @@ from typing import ClassVar
 
 import numpy as np
 
-from .._validation import check_number
+from .._validation import check_number, check_shapes
 from ..exceptions import ParameterError
 from .base import Road
 
 
 def _time(time) -> np.ndarray:
     return np.asarray(time, dtype=float)
+
+
+def _check_fields(road, rules):
+    """Validate the fields named in ``rules`` ({name: (rule, kind)}) of ``road`` in place and
+    that its batch fields broadcast together."""
+    owner = type(road).__name__
+    for name, (rule, kind) in rules.items():
+        object.__setattr__(road, name, check_number(owner, name, getattr(road, name), rule,
+                                                    kind=kind))
+    check_shapes(owner, road, road.batch_fields)
 
 
 def haversine_rise(phase):
@@ -51,12 +61,10 @@ class Chirp(Road):
         "amplitude", "start_frequency", "end_frequency", "sweep_rate")
 
     def __post_init__(self):
-        object.__setattr__(self, "amplitude",
-                           check_number("Chirp", "amplitude", self.amplitude, "finite", "m"))
-        for name in ("start_frequency", "end_frequency", "sweep_rate"):
-            unit = "Hz/s" if name == "sweep_rate" else "Hz"
-            object.__setattr__(self, name, check_number("Chirp", name, getattr(self, name),
-                                                        "positive", unit))
+        _check_fields(self, {"amplitude": ("finite", "road_height"),
+                             "start_frequency": ("positive", "frequency"),
+                             "end_frequency": ("positive", "frequency"),
+                             "sweep_rate": ("positive", "sweep_rate")})
         if np.any(np.asarray(self.end_frequency) < np.asarray(self.start_frequency)):
             raise ParameterError(
                 f"Chirp: `end_frequency`={self.end_frequency!r} Hz is below `start_frequency`="
@@ -116,12 +124,8 @@ class Sine(Road):
     batch_fields: ClassVar[tuple[str, ...]] = ("amplitude", "frequency", "phase")
 
     def __post_init__(self):
-        object.__setattr__(self, "amplitude",
-                           check_number("Sine", "amplitude", self.amplitude, "finite", "m"))
-        object.__setattr__(self, "frequency",
-                           check_number("Sine", "frequency", self.frequency, "positive", "Hz"))
-        object.__setattr__(self, "phase", check_number("Sine", "phase", self.phase, "finite",
-                                                       "rad"))
+        _check_fields(self, {"amplitude": ("finite", "road_height"),
+                             "frequency": ("positive", "frequency"), "phase": ("finite", None)})
 
     @property
     def max_frequency(self):
@@ -152,14 +156,12 @@ class Step(Road):
     rise_time: float = 0.0
 
     batch_fields: ClassVar[tuple[str, ...]] = ("height", "time", "rise_time")
+    onset_field: ClassVar[str] = "time"
 
     def __post_init__(self):
-        object.__setattr__(self, "height", check_number("Step", "height", self.height,
-                                                        "finite", "m"))
-        object.__setattr__(self, "time", check_number("Step", "time", self.time,
-                                                      "non_negative", "s"))
-        object.__setattr__(self, "rise_time", check_number("Step", "rise_time", self.rise_time,
-                                                           "non_negative", "s"))
+        _check_fields(self, {"height": ("finite", "road_height"),
+                             "time": ("non_negative", "time"),
+                             "rise_time": ("non_negative", "time")})
 
     @property
     def max_frequency(self):
@@ -205,16 +207,12 @@ class Bump(Road):
     start_time: float = 0.5
 
     batch_fields: ClassVar[tuple[str, ...]] = ("height", "length", "speed", "start_time")
+    onset_field: ClassVar[str] = "start_time"
 
     def __post_init__(self):
-        object.__setattr__(self, "height", check_number("Bump", "height", self.height,
-                                                        "finite", "m"))
-        object.__setattr__(self, "length", check_number("Bump", "length", self.length,
-                                                        "positive", "m"))
-        object.__setattr__(self, "speed", check_number("Bump", "speed", self.speed,
-                                                       "positive", "m/s"))
-        object.__setattr__(self, "start_time", check_number("Bump", "start_time",
-                                                            self.start_time, "non_negative", "s"))
+        _check_fields(self, {"height": ("finite", "road_height"),
+                             "length": ("positive", "length"), "speed": ("positive", "speed"),
+                             "start_time": ("non_negative", "time")})
 
     @property
     def max_frequency(self):

@@ -23,19 +23,27 @@ from .base import Road
 
 LENGTH_UNITS = {"mm": 1e-3, "cm": 1e-2, "m": 1.0, "km": 1e3}
 """Length units accepted in profile files, with their factor to metres [m/unit]."""
+LARGEST_MAGNITUDE = math.sqrt(np.finfo(float).max)
+"""Largest road height [m] and tyre vertical velocity [m/s] a road may reach, 1.3e154: beyond
+it their squares (in every RMS and PSD) overflow float64."""
 
 
 class ProfileSpline:
     """C2 cubic spline through a profile, read by a tyre moving at constant speed.
 
-    distance : ndarray - strictly increasing sample positions [m]
-    height : ndarray - road heights at those positions [m]
+    owner : str - road class the profile belongs to, for the messages [-]
+    distance : ndarray - strictly increasing finite sample positions [m]
+    height : ndarray - finite road heights at those positions [m]
+
+    ``slope_bound`` bounds the spline's |slope| [-]; ParameterError if it or the spline's
+    height exceeds LARGEST_MAGNITUDE (heights in a wrong unit, samples almost on top of each
+    other).
     """
 
-    def __init__(self, distance: np.ndarray, height: np.ndarray):
+    def __init__(self, owner: str, distance: np.ndarray, height: np.ndarray):
         self.distance = distance
         self.height = height
-        self._spline = CubicSpline(distance, height, bc_type="not-a-knot")
+        self._spline, self.slope_bound = _fit_spline(owner, distance, height)
 
     def position(self, owner: str, time, speed: float, remedy: str) -> np.ndarray:
         """Distance under the tyre, x0 + speed t [m], at ``time`` [s]; raises ParameterError,
@@ -49,13 +57,16 @@ class ProfileSpline:
         if np.ndim(speed):
             raise ParameterError(f"{owner}: `speed` is an array (a batch of roads): evaluate "
                                  "one case, e.g. dataclasses.replace(road, speed=25.0)")
-        time = np.asarray(time, dtype=float)
+        time = _times(owner, time)
         start, end = self.distance[0], self.distance[-1]
         last_time = (end - start) / speed
         slack = 1e-9 * last_time
         outside = ~((time >= -slack) & (time <= last_time + slack))
         if outside.any():
             bad = float(time.flat[int(np.flatnonzero(outside)[0])])
+            if not math.isfinite(bad):
+                raise ParameterError(f"{owner}: time {bad!r} s is not a finite number: give "
+                                     "finite times [s]")
             raise ParameterError(
                 f"{owner}: time {bad!r} s is outside the road profile, which covers 0 to "
                 f"{last_time:.6g} s ({end - start:.6g} m at {speed:.6g} m/s): "
@@ -72,20 +83,90 @@ class ProfileSpline:
         return speed * self._spline(self.position(owner, time, speed, remedy), 1)
 
 
-def _profile_array(name: str, value) -> np.ndarray:
+def _times(owner: str, time) -> np.ndarray:
+    """``time`` as a float array [s]; ParameterError unless it holds real numbers (integers or
+    floats, not booleans, complex numbers or strings)."""
     try:
-        array = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(f"Measured: `{name}` must be a 1-D array of numbers [m]") from None
+        given = np.asarray(time)
+    except ValueError:   # a ragged nesting of sequences
+        given = np.asarray(None)
+    if given.dtype.kind not in "iuf":
+        raise ParameterError(f"{owner}: `time`={time!r} is not real numbers: give the times as "
+                             "a float or an array of floats [s]")
+    return given.astype(float, copy=False)
+
+
+def _fit_spline(owner: str, distance: np.ndarray,
+                height: np.ndarray) -> tuple[CubicSpline, float]:
+    """(the not-a-knot cubic spline through the samples, a bound of its |slope| [-]);
+    ParameterError if its height or slope would exceed LARGEST_MAGNITUDE (arguments as
+    ``ProfileSpline``)."""
+    with np.errstate(all="ignore"):
+        try:
+            spline = CubicSpline(distance, height, bc_type="not-a-knot")
+        except ValueError:   # scipy refuses the end slopes it computed: they overflowed
+            spline = None
+        height_bound, slope_bound = (math.inf, math.inf) if spline is None else _bounds(spline)
+    if height_bound <= LARGEST_MAGNITUDE and slope_bound <= LARGEST_MAGNITUDE:
+        return spline, slope_bound
+    raise ParameterError(
+        f"{owner}: the spline through the profile reaches heights of ~{height_bound:.3g} m or "
+        f"slopes of ~{slope_bound:.3g}, beyond {LARGEST_MAGNITUDE:.3g} where float64 "
+        "overflows: check the units of `height` and `distance`, and that no two samples are "
+        f"almost at the same distance (smallest step {np.min(np.diff(distance)):.3g} m)")
+
+
+def _bounds(spline: CubicSpline) -> tuple[float, float]:
+    """Upper bounds of the spline's |height| [m] and |slope| [-] over its knots' span, from its
+    piecewise coefficients (NaN or inf if they overflowed)."""
+    with np.errstate(all="ignore"):
+        cubic, square, linear, constant = np.abs(spline.c)
+        step = np.diff(spline.x)
+        height = ((cubic * step + square) * step + linear) * step + constant
+        slope = (3.0 * cubic * step + 2.0 * square) * step + linear
+    return float(np.max(height)), float(np.max(slope))
+
+
+def _profile_array(name: str, value) -> np.ndarray:
+    """``value`` as a read-only 1-D float64 array of at least 4 finite samples [m];
+    ParameterError naming ``name`` otherwise."""
+    try:
+        given = np.asarray(value)
+    except ValueError:   # a ragged nesting of sequences
+        given = np.asarray(None)
+    if given.dtype.kind == "c":
+        raise ParameterError(f"Measured: `{name}` is complex: a road profile is real; give its "
+                             "real part (np.real) if the imaginary part is noise, or the "
+                             "profile it stands for [m]")
+    if given.dtype.kind not in "iuf":
+        raise ParameterError(f"Measured: `{name}` holds {given.dtype.name} values, not real "
+                             "numbers: give a 1-D array of floats [m]")
+    array = given.astype(float)
     if array.ndim != 1 or array.size < 4:
         raise ParameterError(f"Measured: `{name}` has shape {array.shape}: give a 1-D array of "
                              "at least 4 samples [m]")
     bad = np.flatnonzero(~np.isfinite(array))
     if bad.size:
-        raise ParameterError(f"Measured: `{name}`[{bad[0]}]={array[bad[0]]!r} is not finite: "
-                             "remove or repair that sample")
+        raise ParameterError(f"Measured: `{name}`[{bad[0]}]={float(array[bad[0]])!r} is not "
+                             "finite: remove or repair that sample")
     array.setflags(write=False)
     return array
+
+
+def _check_span(distance: np.ndarray, speed) -> None:
+    """ParameterError unless the profile's length [m] and its duration at every ``speed``
+    [m/s] are finite in float64."""
+    with np.errstate(over="ignore"):
+        span = distance[-1] - distance[0]
+        duration = span / np.min(speed)
+    if not np.isfinite(span):
+        raise ParameterError(f"Measured: `distance` runs from {float(distance[0])!r} to "
+                             f"{float(distance[-1])!r} m, a length beyond float64: check its "
+                             "unit")
+    if not np.isfinite(duration):
+        raise ParameterError(f"Measured: `speed`={float(np.min(speed))!r} m/s makes the "
+                             f"{span:.6g} m profile last longer than float64 holds: give the "
+                             "speed in m/s")
 
 
 @dataclass(frozen=True, eq=False)
@@ -113,17 +194,26 @@ class Measured(Road):
         if height.shape != distance.shape:
             raise ParameterError(f"Measured: `distance` has {distance.size} samples but `height` "
                                  f"{height.size}: give one height per distance")
-        steps = np.diff(distance)
+        with np.errstate(over="ignore"):
+            steps = np.diff(distance)
         if np.any(steps <= 0):
             i = int(np.flatnonzero(steps <= 0)[0]) + 1
             raise ParameterError(
-                f"Measured: `distance`[{i}]={distance[i]!r} m is not greater than `distance`"
-                f"[{i - 1}]={distance[i - 1]!r} m: distance must increase strictly; sort the "
-                "samples and remove duplicates")
+                f"Measured: `distance`[{i}]={float(distance[i])!r} m is not greater than "
+                f"`distance`[{i - 1}]={float(distance[i - 1])!r} m: distance must increase "
+                "strictly; sort the samples and remove duplicates")
+        speed = check_number("Measured", "speed", self.speed, "positive", kind="speed")
+        _check_span(distance, speed)
         object.__setattr__(self, "distance", distance)
         object.__setattr__(self, "height", height)
-        object.__setattr__(self, "speed", check_number("Measured", "speed", self.speed,
-                                                       "positive", "m/s"))
+        object.__setattr__(self, "speed", speed)
+        top_speed = float(np.max(speed))
+        velocity_bound = top_speed * self._profile.slope_bound   # builds the spline now
+        if not velocity_bound <= LARGEST_MAGNITUDE:
+            raise ParameterError(
+                f"Measured: `speed`={top_speed!r} m/s drives the profile at vertical velocities "
+                f"up to ~{velocity_bound:.3g} m/s, beyond {LARGEST_MAGNITUDE:.3g} where float64 "
+                "overflows: give the speed in m/s and the profile in m")
 
     @property
     def max_frequency(self):
@@ -136,7 +226,7 @@ class Measured(Road):
 
     @cached_property
     def _profile(self) -> ProfileSpline:
-        return ProfileSpline(self.distance, self.height)
+        return ProfileSpline("Measured", self.distance, self.height)
 
     def _remedy(self) -> str:
         return (f"use a longer profile or a simulation duration <= "
@@ -150,14 +240,15 @@ class Measured(Road):
 
     @classmethod
     def from_csv(cls, path, speed, distance_unit=None, height_unit=None, max_gap_ratio=10.0,
-                 delimiter=","):
+                 delimiter=",", encoding="utf-8-sig"):
         """Read a two-column profile ``distance, height`` from a text file.
 
         The header line, if any, names the columns with their units: ``distance [m], height
         [mm]``; mm, cm, m and km are accepted. Lines starting with ``#`` are comments. Every
         bad line (wrong column count, empty or non-numeric field, NaN, distance not
         increasing, a gap wider than ``max_gap_ratio`` median spacings, a blank line before
-        the data ends) raises ParameterError naming the file and the line.
+        the data ends, a byte that is not text in ``encoding``) raises ParameterError naming
+        the file and the line; so does a file that is missing, a directory or unreadable.
 
         path : str or PathLike - the file [-]
         speed : float - travel speed [m/s]
@@ -167,21 +258,29 @@ class Measured(Road):
         max_gap_ratio : float or None - largest step allowed, in median steps; None accepts
             any gap [-]
         delimiter : str - column separator [-]
+        encoding : str - text encoding of the file; the default reads UTF-8, with or without
+            a byte-order mark [-]
         """
+        owner = "Measured.from_csv"
+        speed = check_number(owner, "speed", speed, "positive", kind="speed")
         if max_gap_ratio is not None:
-            max_gap_ratio = check_number("Measured.from_csv", "max_gap_ratio", max_gap_ratio,
-                                         "positive")
-        with open(path, encoding="utf-8-sig") as file:
-            lines = file.read().splitlines()
-        where = os.fspath(path)
+            max_gap_ratio = check_number(owner, "max_gap_ratio", max_gap_ratio, "positive")
+            if np.ndim(max_gap_ratio):
+                raise ParameterError(f"{owner}: `max_gap_ratio` must be one number, not an "
+                                     "array: e.g. 10.0, or None to accept any gap")
+        if not isinstance(delimiter, str) or not delimiter:
+            raise ParameterError(f"{owner}: `delimiter`={delimiter!r} must be a non-empty "
+                                 "string, e.g. ',' or ';'")
+        where, data = _read_file(owner, path)
+        lines = _decode(where, data, _check_encoding(owner, encoding)).split("\n")
         header, numbers, line_numbers = _parse_profile_lines(where, lines, delimiter)
-        units = [_column_unit(where, header, column, argument)
-                 for column, argument in ((0, distance_unit), (1, height_unit))]
-        distance = np.array([row[0] for row in numbers]) * LENGTH_UNITS[units[0]]
-        height = np.array([row[1] for row in numbers]) * LENGTH_UNITS[units[1]]
+        distance = _in_metres(where, "distance", [row[0] for row in numbers], line_numbers,
+                              _column_unit(where, header, 0, distance_unit))
+        height = _in_metres(where, "height", [row[1] for row in numbers], line_numbers,
+                            _column_unit(where, header, 1, height_unit))
         if max_gap_ratio is not None:
             _check_gaps(where, distance, line_numbers, max_gap_ratio)
-        return cls(distance, height, speed)
+        return _from_file(cls, where, distance, height, speed)
 
     @classmethod
     def from_crg(cls, path, speed, lateral_offset=0.0):
@@ -197,35 +296,159 @@ class Measured(Road):
         speed : float - travel speed [m/s]
         lateral_offset : float - v, lateral position of the wheel track, positive left [m]
         """
+        owner = "Measured.from_crg"
         try:
             import pycrg
         except ImportError:
-            raise ParameterError("Measured.from_crg needs pycrg: pip install "
-                                 "'semiactive[crg]'") from None
-        lateral_offset = check_number("Measured.from_crg", "lateral_offset", lateral_offset,
-                                      "finite", "m")
-        where = os.fspath(path)
+            raise ParameterError(f"{owner} needs pycrg: pip install 'semiactive[crg]'") from None
+        speed = check_number(owner, "speed", speed, "positive", kind="speed")
+        lateral_offset = check_number(owner, "lateral_offset", lateral_offset, "finite", "m")
+        if np.ndim(lateral_offset):
+            raise ParameterError(f"{owner}: `lateral_offset` must be one number [m], not an "
+                                 "array: read one wheel track at a time")
+        fspath, where = _file_path(owner, path)
+        invalid = f"{owner}: {where} is not a valid OpenCRG file"
         try:
-            dataset = pycrg.DataSet.open(path)
+            reason = _crg_reference_line_error(pycrg.read_header(fspath).road)
+            if reason:   # OpenCRG's loader would crash the process on this file
+                raise ParameterError(f"{invalid}: in $ROAD_CRG, {reason}: correct the header")
+            with pycrg.DataSet.open(fspath) as dataset:
+                v_min, v_max = dataset.v_range()
+                u = dataset.grid().u
+                height = dataset.create_contact_point().uv_to_z_many(u, lateral_offset)
+        except OSError as error:
+            raise _file_error(owner, where, error) from None
         except pycrg.OpenCRGError as error:
-            raise ParameterError(f"Measured.from_crg: {where} is not a valid OpenCRG file: "
-                                 f"{error}") from None
-        with dataset:
-            v_min, v_max = dataset.v_range()
-            if not v_min <= lateral_offset <= v_max:
-                raise ParameterError(
-                    f"Measured.from_crg: `lateral_offset`={lateral_offset!r} m is outside the "
-                    f"road of {where} (v from {v_min:.6g} to {v_max:.6g} m): choose a value "
-                    "in that range")
-            u = dataset.grid().u
-            height = dataset.create_contact_point().uv_to_z_many(u, lateral_offset)
+            raise ParameterError(f"{invalid}: {error}") from None
+        if not v_min <= v_max:
+            raise ParameterError(f"{invalid}: its lateral range v runs from {v_min!r} to "
+                                 f"{v_max!r} m: correct the long section positions")
+        if not v_min <= lateral_offset <= v_max:
+            raise ParameterError(
+                f"{owner}: `lateral_offset`={lateral_offset!r} m is outside the road of {where} "
+                f"(v from {v_min:.6g} to {v_max:.6g} m): choose a value in that range")
         missing = np.flatnonzero(~np.isfinite(height))
         if missing.size:
             raise ParameterError(
-                f"Measured.from_crg: {where} has no height at u={u[missing[0]]:.6g} m, "
+                f"{owner}: {where} has no height at u={u[missing[0]]:.6g} m, "
                 f"v={lateral_offset!r} m (NaN at the road border): choose a lateral_offset "
                 "nearer the reference line")
-        return cls(u, height, speed)
+        return _from_file(cls, where, u, height, speed)
+
+
+def _file_path(owner: str, path) -> tuple[str | bytes, str]:
+    """(the path as ``os.fspath`` gives it, its text for messages); ParameterError if ``path``
+    is not a file path."""
+    try:
+        fspath = os.fspath(path)
+    except TypeError:
+        raise ParameterError(f"{owner}: `path`={path!r} is not a file path: give a str or a "
+                             "pathlib.Path") from None
+    where = os.fsdecode(fspath)
+    if "\0" in where:
+        raise ParameterError(f"{owner}: `path`={where!r} contains a NUL character: give the "
+                             "file's real path")
+    return fspath, where
+
+
+def _file_error(owner: str, where: str, error: OSError) -> ParameterError:
+    """The ParameterError for the file ``where`` that could not be read (``error``)."""
+    if isinstance(error, FileNotFoundError):
+        reason = f"does not exist: check the path (a relative one starts in {os.getcwd()})"
+    elif isinstance(error, IsADirectoryError):
+        reason = "is a directory, not a file: give the path of the profile file in it"
+    else:
+        reason = (f"cannot be read ({error.strerror or error}): check that it is a file you "
+                  "may read")
+    return ParameterError(f"{owner}: {where} {reason}")
+
+
+def _read_file(owner: str, path) -> tuple[str, bytes]:
+    """(the file's name for messages, its bytes); ParameterError if it cannot be read."""
+    fspath, where = _file_path(owner, path)
+    try:
+        with open(fspath, "rb") as file:
+            return where, file.read()
+    except OSError as error:
+        raise _file_error(owner, where, error) from None
+
+
+def _check_encoding(owner: str, encoding) -> str:
+    """``encoding`` if it names a text encoding, else ParameterError; probed on one byte, as
+    Python checks nothing when decoding no bytes."""
+    try:
+        b"0".decode(encoding)
+    except UnicodeError:   # a text encoding of wider units (UTF-16)
+        return encoding
+    except (LookupError, TypeError):
+        raise ParameterError(f"{owner}: `encoding`={encoding!r} is not a text encoding: use "
+                             "e.g. 'utf-8' or 'latin-1'") from None
+    return encoding
+
+
+def _decode(where: str, data: bytes, encoding: str) -> str:
+    """The text of the file ``where``, newlines (CR LF, CR) turned into LF; ParameterError
+    naming the line of the first byte that is not text in ``encoding``."""
+    try:
+        text = data.decode(encoding)
+    except UnicodeDecodeError as error:
+        before = data[:error.start].decode(encoding, errors="replace")
+        line = _normal_newlines(before).count("\n") + 1
+        name = "UTF-8" if encoding == "utf-8-sig" else encoding
+        raise ParameterError(
+            f"{where}, line {line}: byte {error.start} (0x{data[error.start]:02x}) is not "
+            f"{name} text: save the file as UTF-8, or pass the encoding it was saved in, "
+            "e.g. encoding='latin-1'") from None
+    except UnicodeError as error:
+        raise ParameterError(f"{where}: cannot be decoded as {encoding} ({error}): save the "
+                             "file as UTF-8") from None
+    return _normal_newlines(text)
+
+
+def _normal_newlines(text: str) -> str:
+    """``text`` with its CR LF and CR line ends turned into LF."""
+    return text.replace("\r\n", "\n").replace("\r", "\n")
+
+
+def _in_metres(where: str, name: str, values: list[float], line_numbers: list[int],
+               unit: str) -> np.ndarray:
+    """One column converted from ``unit`` to metres [m]; ParameterError at the first line whose
+    value overflows float64 once converted."""
+    with np.errstate(over="ignore"):
+        metres = np.array(values) * LENGTH_UNITS[unit]
+    bad = np.flatnonzero(~np.isfinite(metres))
+    if bad.size:
+        i = int(bad[0])
+        raise ParameterError(f"{where}, line {line_numbers[i]}: {name} {values[i]!r} {unit} "
+                             "overflows float64 in m: check the column's unit")
+    return metres
+
+
+def _from_file(cls, where: str, distance, height, speed):
+    """``cls(distance, height, speed)`` for samples read from the file ``where``, naming the
+    file in its ParameterError."""
+    try:
+        return cls(distance, height, speed)
+    except ParameterError as error:
+        raise ParameterError(f"{where}: {error}") from None
+
+
+def _crg_reference_line_error(road: dict) -> str | None:
+    """Why the $ROAD_CRG entries of an OpenCRG header give no cross section (a reference line
+    increment <= 0, or an end u not after the start u), or None. OpenCRG's loader crashes the
+    process on such files instead of refusing them.
+
+    road : dict - ``pycrg.read_header(path).road``: numbers as float, other values as str [-]
+    """
+    start = road.get("reference_line_start_u", 0.0)
+    end = road.get("reference_line_end_u")
+    increment = road.get("reference_line_increment")
+    if isinstance(increment, float) and not increment > 0:
+        return f"reference_line_increment = {increment!r} must be > 0"
+    if isinstance(start, float) and isinstance(end, float) and not end > start:
+        return (f"reference_line_end_u = {end!r} must be greater than reference_line_start_u "
+                f"= {start!r}")
+    return None
 
 
 def _parse_profile_lines(where: str, lines: list[str], delimiter: str):
@@ -270,7 +493,10 @@ def _parse_profile_lines(where: str, lines: list[str], delimiter: str):
         numbers.append(row)
         line_numbers.append(number)
     if len(numbers) < 4:
-        raise ParameterError(f"{where}: {len(numbers)} data lines; a profile needs at least 4")
+        raise ParameterError(
+            f"{where}: {len(numbers)} data line{'' if len(numbers) == 1 else 's'}; a profile "
+            f"needs at least 4 lines 'distance{delimiter} height': add samples, or check that "
+            "this is the profile file")
     return header, numbers, line_numbers
 
 
@@ -313,7 +539,7 @@ def _column_unit(where: str, header, column: int, argument) -> str:
 
 
 def _known_unit(where: str, unit) -> None:
-    if unit not in LENGTH_UNITS:
+    if not isinstance(unit, str) or unit not in LENGTH_UNITS:
         raise ParameterError(f"{where}: unit {unit!r} is not one of {list(LENGTH_UNITS)}: use "
                              "one of those")
 

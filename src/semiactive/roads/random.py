@@ -7,6 +7,7 @@ speed sweep share it); it is read through the same C2 cubic spline as measured p
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 from typing import ClassVar
@@ -17,7 +18,7 @@ from .. import iso8608
 from .._validation import check_choice, check_number
 from ..exceptions import ParameterError
 from .base import Road
-from .measured import ProfileSpline
+from .measured import LARGEST_MAGNITUDE, ProfileSpline
 
 SAMPLES_PER_WAVELENGTH = 8
 """Default profile spacing is 1 / (8 n_high): the spline then reproduces the shortest in-band
@@ -29,7 +30,8 @@ MIN_SAMPLES_PER_WAVELENGTH = 4
 @lru_cache(maxsize=16)
 def _profile_spline(gd_n0: float, length: float, spacing: float, seed: int,
                     band: tuple[float, float]) -> ProfileSpline:
-    return ProfileSpline(*iso8608.generate_profile(gd_n0, length, spacing, seed, band))
+    return ProfileSpline("ISO8608", *iso8608.generate_profile(gd_n0, length, spacing, seed,
+                                                              band))
 
 
 @dataclass(frozen=True)
@@ -52,7 +54,10 @@ class ISO8608(Road):
     spacing : float or None - distance between profile samples, <= 1 / (4 n_high); None takes
         1 / (8 n_high), 0.0442 m for the default band [m]
 
-    Time 0 is at distance 0; times beyond the generated profile raise ParameterError.
+    Time 0 is at distance 0; times beyond the generated profile raise ParameterError. The
+    realisation depends on ``length`` (it sets the FFT period), so a profile is refused up
+    front if its synthesis would exceed ``iso8608.PROFILE_MEMORY_LIMIT`` (about 300 km at the
+    default spacing): a run of T s needs only length = speed T.
     """
 
     road_class: str = "C"
@@ -76,7 +81,7 @@ class ISO8608(Road):
             object.__setattr__(self, "gd_n0", check_number(owner, "gd_n0", self.gd_n0,
                                                            "positive", "m^3"))
         object.__setattr__(self, "speed", check_number(owner, "speed", self.speed, "positive",
-                                                       "m/s"))
+                                                       kind="speed"))
         length = check_number(owner, "length", self.length, "positive", "m")
         if np.ndim(length):
             raise ParameterError(f"{owner}: `length` must be one number [m], not an array: "
@@ -94,6 +99,48 @@ class ISO8608(Road):
                     f" = {largest:.4g} m to resolve the band's top: use a smaller spacing or "
                     "None (1 / (8 n_high))")
             object.__setattr__(self, "spacing", spacing)
+        self._check_synthesis()
+
+    def _check_synthesis(self) -> None:
+        """Refuse, before anything is generated, a profile that would exceed the memory budget
+        or have fewer than 4 samples, no harmonic in the band, or values beyond float64."""
+        owner = "ISO8608"
+        spacing = self.sample_spacing
+        samples, period = iso8608.synthesis_size(owner, self.length, spacing, self.band[0])
+        if samples < 4:
+            raise ParameterError(
+                f"{owner}: `length`={self.length!r} m gives {samples} profile samples; the "
+                f"spline needs at least 4: use a length above 2 sample spacings "
+                f"({2 * spacing:.4g} m; the spacing is `spacing`, or 1 / (8 `band`[1]))")
+        _, first, last = iso8608.harmonic_range(owner, self.band, period, spacing)
+        self._check_magnitudes(last - first + 1)
+
+    def _check_magnitudes(self, harmonics: int) -> None:
+        """Refuse a road whose height, tyre vertical velocity or duration would overflow
+        float64, from bounds of the synthesis of ``harmonics`` random-phase cosines."""
+        owner = "ISO8608"
+        level = float(np.max(self.level))
+        variance = iso8608.check_variance(owner, level, *self.band, iso8608.ISO_WAVINESS)
+        # |height| <= sum of the amplitudes <= sqrt(2 harmonics variance) (Cauchy-Schwarz)
+        height_bound = math.sqrt(2.0 * harmonics * variance)
+        top_speed = float(np.max(self.speed))
+        velocity_bound = top_speed * 2.0 * math.pi * self.band[1] * height_bound
+        if not height_bound <= LARGEST_MAGNITUDE:
+            raise ParameterError(
+                f"{owner}: `gd_n0`={level!r} m^3 gives heights up to ~{height_bound:.3g} m, "
+                f"beyond {LARGEST_MAGNITUDE:.3g} where float64 overflows: give Gd(n0) in m^3 "
+                "(class C is 256e-6)")
+        if not velocity_bound <= LARGEST_MAGNITUDE:
+            raise ParameterError(
+                f"{owner}: `speed`={top_speed!r} m/s over heights of Gd(n0)={level!r} m^3 gives "
+                f"vertical velocities up to ~{velocity_bound:.3g} m/s, beyond "
+                f"{LARGEST_MAGNITUDE:.3g} where float64 overflows: give the speed in m/s and "
+                "`gd_n0` in m^3 (class C is 256e-6)")
+        slowest = float(np.min(self.speed))
+        if not math.isfinite(self.length / slowest):
+            raise ParameterError(
+                f"{owner}: `speed`={slowest!r} m/s makes the {self.length:g} m road last "
+                "longer than float64 holds: give the speed in m/s")
 
     @property
     def level(self):
