@@ -87,7 +87,9 @@ def test_valve_opening_follows_its_first_order_lag(car):
 
 def test_table_overrun_is_reported_and_strict_raises(car):
     damper = sa.dampers.Hydraulic(max_speed=0.5)
-    result = sa.simulate(car, damper, sa.control.Passive(), sa.roads.Chirp(), signals=[])
+    with pytest.warns(sa.SemiactiveWarning, match="left the force table") as warned:
+        result = sa.simulate(car, damper, sa.control.Passive(), sa.roads.Chirp(), signals=[])
+    assert len(warned) == 1
     assert len(result.diagnostics) == 1
     assert "raise Hydraulic(max_speed=...)" in result.diagnostics[0]
     with pytest.raises(sa.SimulationError, match="left the force table"):

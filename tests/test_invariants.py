@@ -54,6 +54,7 @@ def test_energy_balance(car, damper, controller):
                                     sa.dampers.TwoState(0.0, 3000.0, time_constant=0.01),
                                     sa.dampers.Hydraulic(max_speed=1.0)],
                          ids=["ideal", "lagged", "hydraulic beyond its table"])
+@pytest.mark.filterwarnings("ignore::semiactive.exceptions.SemiactiveWarning")  # the overrun
 def test_semi_active_damper_never_injects_energy(car, damper):
     result = sa.simulate(car, damper, sa.control.SignSwitching(), sa.roads.Chirp(),
                          signals=["damper_force", "suspension_velocity", "damping_coefficient"])

@@ -193,8 +193,8 @@ def test_crg_errors(tmp_path):
     ([-1e308, 0, 1e308, 1.5e308], [0, 0, 0, 0], 1.0, "length beyond float64"),
     ([0, 1e-300, 1, 2], [0, 1, 0, 1], 1.0, "spline through the profile.*smallest step 1e-300"),
     ([0, 1, 2, 3], [0, 1e308, -1e308, 0], 1.0, "check the units of `height`"),
-    ([0, 1, 2, 3], [0, 1, 0, 1], 1e300, r"`speed`=1e\+300 m/s drives the profile"),
-    ([0, 1, 2, 3], [0, 1, 0, 1], 1e-320, "`speed`=1e-320 m/s makes the 3 m profile last"),
+    ([0, 1, 2, 3], [0, 1, 0, 1], 1e300, r"`speed`=1e\+300 .*sensible range of a speed"),
+    ([0, 1, 2, 3], [0, 1, 0, 1], 1e-320, "`speed`=1e-320 .*sensible range of a speed"),
     ([0, 1, 2, 3], [0, 1, 0, 1], 1j, "`speed`"),
 ])
 def test_arrays_that_mean_nothing_are_rejected(distance, height, speed, match):

@@ -128,10 +128,11 @@ def _check_range(where, value, array, kind):
     if np.any(bad):
         first = array.flat[int(np.flatnonzero(bad)[0])].item()
         allowed = f"{low:g} to {high:g}" if low > 0 else f"at most {high:g}"
+        given = (f"{first!r} {unit} is" if array.ndim == 0
+                 else f"{_describe(value)} holds {first!r} {unit},")
         raise ParameterError(
-            f"{where}={_describe(value)} holds {first!r} {unit}, outside the sensible range of "
-            f"a {kind.replace('_', ' ')} ({allowed} {unit} in magnitude; {usual}): check the "
-            f"value and its unit ({unit})")
+            f"{where}={given} outside the sensible range of a {kind.replace('_', ' ')} "
+            f"({allowed} {unit} in magnitude; {usual}): check the value and its unit ({unit})")
 
 
 def check_shapes(owner: str, component, names) -> tuple[int, ...]:

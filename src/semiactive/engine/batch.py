@@ -249,8 +249,9 @@ def time_grid(road, duration, dt):
                   f"`duration` (None: the {type(road).__name__} road's natural duration)")
         raise ParameterError(
             f"simulate: {source}={duration:g} s at `dt`={dt:g} s is {ratio:.3g} steps, more "
-            f"than the {MAX_STEPS:.0e} a run may take; simulate at most "
-            f"{MAX_STEPS * dt:.4g} s at this step (split a long run, or use a larger dt)")
+            f"than the {MAX_STEPS:.0e} a run may take: use a larger `dt` (at least "
+            f"{duration / MAX_STEPS:.3g} s) or a shorter run (at most {MAX_STEPS * dt:.4g} s "
+            "at this step; split a long one)")
     n_steps = round(ratio)
     if abs(n_steps * dt - duration) > 1e-9 * duration:
         raise ParameterError(
