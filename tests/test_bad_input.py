@@ -255,6 +255,18 @@ def test_a_road_that_never_reaches_the_car_warns_once_and_fails_when_strict():
                     dt=1e-3, signals=[])
 
 
+def test_a_law_whose_demand_acts_once_warns_and_fails_when_strict():
+    law = sa.control.SignSwitching(period=0.6, delay=0.5)  # acts at 0.5 s; the next at 1.1 s
+    args = (CAR, sa.dampers.TwoState(C_MIN, C_MAX), law, sa.roads.Chirp())
+    with pytest.warns(SemiactiveWarning, match="demand acts 1 time"):
+        sa.simulate(*args, duration=1.0, dt=1e-3, signals=[])
+    with pytest.raises(SimulationError, match="demand acts 1 time"):
+        sa.simulate(*args, duration=1.0, dt=1e-3, signals=[], strict=True)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SemiactiveWarning)
+        sa.simulate(*args, duration=1.2, dt=1e-3, signals=[])  # it acts at 0.5 and 1.1 s
+
+
 def test_an_extrapolated_hydraulic_run_warns_once_and_fails_when_strict():
     damper = sa.dampers.Hydraulic(max_speed=0.05)
     args = (CAR, damper, sa.control.SignSwitching(), sa.roads.Chirp())

@@ -332,6 +332,19 @@ def check_road_step(road, dt):
             f"({ROAD_SAMPLES_PER_PERIOD} steps per period), or smooth the road")
 
 
+def control_diagnostics(controller, period_steps, delay_steps, n_steps):
+    """The diagnostic of a law whose demand acts fewer than twice within the run of
+    ``n_steps`` steps (its samples every ``period_steps``, each acting ``delay_steps`` later):
+    its first demand is then held to the end; empty when it acts at least twice."""
+    acting = (n_steps - delay_steps) // period_steps + 1
+    if acting >= 2:
+        return ()
+    name = type(controller).__name__
+    return (f"control: the {name} law's demand acts {acting} time(s) within the run (`period`="
+            f"{period_steps} steps, `delay`={delay_steps} steps, {n_steps} steps): its first "
+            "demand is held to the end; give a shorter `period` or `delay`, or a longer run",)
+
+
 def road_diagnostics(road, duration):
     """The diagnostic of a road that never reaches the car: it starts at or after the end of
     the run ``duration`` [s] (in any case of the batch); empty when it does reach it."""
@@ -499,7 +512,8 @@ def plan(car, damper, controller, road, *, duration, dt, signals, integrator, in
         levels=batch.columns(damper.levels()), time_constant=time_constant,
         initial_state=initial_states(initial_state, batch, road), sos=sos,
         static_load=static_load, comfort_weighting=comfort_weighting,
-        diagnostics=road_diagnostics(road, float(time[-1])))
+        diagnostics=(control_diagnostics(controller, period_steps, delay_steps, time.size - 1)
+                     + road_diagnostics(road, float(time[-1]))))
 
 
 def keep_indices(keep):
