@@ -181,9 +181,12 @@ def test_shapes_that_do_not_broadcast_inside_one_component_are_named():
 def test_complex_values_are_refused_not_cast_to_their_real_part():
     with pytest.raises(ParameterError, match="`coefficient`.*complex"):
         sa.dampers.Linear(np.array([1000 + 1j, 2000.0]))
-    with pytest.raises(ParameterError, match="`initial_state`"):
+    with pytest.raises(ParameterError, match="`initial_state`.*complex"):
         sa.simulate(CAR, sa.dampers.Linear(), sa.control.Passive(), sa.roads.Chirp(),
                     initial_state=np.array([0, 0, 0, 1j]))
+    with pytest.raises(ParameterError, match="`initial_state`.*sensible range"):
+        sa.simulate(CAR, sa.dampers.Linear(), sa.control.Passive(), sa.roads.Chirp(),
+                    initial_state=[1e300, 0.0, 0.0, 0.0])
 
 
 STRINGS = st.sampled_from(["", "fast", "reference", "auto", "exact", "rk4", "Wk", "road", "abc",
@@ -195,7 +198,8 @@ KEYWORDS = {  # simulate's keywords, and what to draw for them
     "method": st.one_of(anything(), STRINGS),
     "integrator": st.one_of(anything(), STRINGS),
     "initial_state": st.one_of(anything(), STRINGS,
-                               st.lists(st.floats(-1, 1), min_size=4, max_size=4)),
+                               st.lists(st.floats(-1, 1), min_size=4, max_size=4),
+                               st.lists(numbers(), min_size=4, max_size=4)),
     "comfort_weighting": st.one_of(anything(), STRINGS),
     "summary": st.one_of(anything(), st.lists(STRINGS, max_size=3)),
     "strict": st.one_of(anything(), STRINGS),
@@ -218,6 +222,7 @@ def test_simulate_refuses_a_bad_keyword_by_name_or_runs_to_a_finite_result(data)
             result = sa.simulate(CAR, sa.dampers.TwoState(C_MIN, C_MAX), law, sa.roads.Chirp(),
                                  **options)
     except OWN_ERRORS as error:
+        assert "non-finite" not in str(error), str(error)
         assert _names_argument(error, keywords + ["duration", "dt"]), str(error)
         return
     for values in result.summary.values():
@@ -230,9 +235,11 @@ def test_a_run_too_long_for_memory_is_refused_before_any_allocation():
                            ({"duration": 1e308}, "`duration`")):
         with pytest.raises(ParameterError, match=field + ".* steps"):
             sa.simulate(CAR, sa.dampers.Linear(), sa.control.Passive(), road, **options)
-    with pytest.raises(ParameterError, match="`dt`.*Chirp road.*1e\\+06 Hz"):
+    with pytest.raises(ParameterError, match="`end_frequency`=1000000.0 Hz is outside"):
+        sa.roads.Chirp(end_frequency=1e6)  # a natural duration of 5e6 s: refused at once
+    with pytest.raises(ParameterError, match="`dt`.*Chirp road.*5000 Hz"):
         sa.simulate(CAR, sa.dampers.Linear(), sa.control.Passive(),
-                    sa.roads.Chirp(end_frequency=1e6))  # natural duration 5e6 s, but first dt
+                    sa.roads.Chirp(end_frequency=5e3))
     with pytest.raises(ParameterError, match="GiB.*kept signal"):
         sa.simulate(CAR, sa.dampers.Linear(np.linspace(1e3, 3e3, 2000)), sa.control.Passive(),
                     road, duration=600.0, dt=1e-3)

@@ -283,12 +283,14 @@ def test_an_earlier_run_is_replaced_and_its_stale_files_removed(stubs, tmp_path)
     assert run(["compare", "--out", str(tmp_path)])[0] == 0  # either command replaces
 
 
-def test_an_interrupted_run_is_replaced_whole(stubs, tmp_path):
+def test_an_interrupted_run_is_refused_and_its_files_left_alone(stubs, tmp_path):
     (tmp_path / "half.png").write_text("half")
     _output.write_manifest(tmp_path, ["semiactive", "paper"], "0", None)
-    code, stdout, _ = run(["paper", "--out", str(tmp_path)])
-    assert code == 0 and "removed its 1 stale files" in stdout
-    assert sorted(p.name for p in tmp_path.iterdir()) == [MANIFEST, "fig.png", "report.html"]
+    code, _, stderr = run(["paper", "--out", str(tmp_path)])
+    assert code == 2 and "did not finish" in stderr and "'half.png'" in stderr
+    assert (tmp_path / "half.png").read_text() == "half"
+    (tmp_path / "half.png").unlink()  # an interrupted run's folder, emptied: usable again
+    assert run(["paper", "--out", str(tmp_path)])[0] == 0
 
 
 @pytest.mark.parametrize("manifest", [None, ["fig.png"]])
@@ -338,8 +340,9 @@ def test_stale_files_rule():
     assert _output.stale_files(where, "d", [], None) == []
     assert _output.stale_files(where, "d", [MANIFEST, "a", "b"], {"files": ["a", "b", "c"]}) \
         == ["a", "b"]
-    assert _output.stale_files(where, "d", [MANIFEST, "b", "a"], {"files": None}) == ["a", "b"]
-    for entries, manifest in ((["x"], None), ([MANIFEST, "a", "x"], {"files": ["a"]})):
+    assert _output.stale_files(where, "d", [MANIFEST], {"files": None}) == []
+    for entries, manifest in ((["x"], None), ([MANIFEST, "a", "x"], {"files": ["a"]}),
+                              ([MANIFEST, "x"], {"files": None})):
         with pytest.raises(cli.ParameterError, match="'x'"):
             _output.stale_files(where, "d", entries, manifest)
 

@@ -27,7 +27,7 @@ import numba
 PACKAGE_ROOT = pathlib.Path(__file__).resolve().parent
 
 
-UNCOMPILED = ("studies", "report", "cli.py", "plotting.py")
+UNCOMPILED = ("studies", "report", "cli.py", "_output.py", "plotting.py")
 """Parts of the package outside the key: no compiled code lives or is imported there."""
 KEEP = 4
 """Cache directories kept (the newest), for other checkouts or versions in use."""

@@ -3,9 +3,9 @@
 A command writes into a new or empty folder, or into one it wrote before. Each folder it
 writes gets a manifest, ``MANIFEST`` (JSON: the command, the version and the files written;
 ``files`` is null while a run is under way or after one was interrupted). Into a folder with a
-manifest, the files of the earlier run are removed before the new run writes; a folder holding
-anything else is refused. So a folder with a manifest holds only files a command wrote, and
-every file in it after a run is one that run wrote.
+complete manifest, the files of the earlier run are removed before the new run writes; a folder
+holding anything else, or the files of a run that did not finish (what it wrote is not known),
+is refused: nothing is removed that a finished run did not list.
 
 Light on purpose (no numpy, no numba): the command line checks its folder before any work.
 """
@@ -46,7 +46,7 @@ def stale_files(where: str, folder: str, entries, manifest: dict | None) -> list
     entries : iterable of str - names of everything in the folder [-]
     manifest : dict or None - its manifest (``read_manifest``), None when it has none [-]
     """
-    others = sorted(name for name in entries if name != MANIFEST)
+    others = sorted(name for name in entries if name not in (MANIFEST, MANIFEST + ".tmp"))
     fix = "give a new or empty folder, or remove the files yourself"
     if manifest is None:
         if others:
@@ -55,8 +55,13 @@ def stale_files(where: str, folder: str, entries, manifest: dict | None) -> list
                 f"and no {MANIFEST} of an earlier semiactive run: nothing is overwritten "
                 f"without being asked; {fix}")
         return []
-    if manifest["files"] is None:  # an interrupted run: the folder was empty when it began
-        return others
+    if manifest["files"] is None:
+        if others:
+            raise ParameterError(
+                f"{where}={folder!r} holds the files of a semiactive run that did not finish "
+                f"(e.g. {others[0]!r}); which of them it wrote is not known, so none is "
+                f"removed: {fix}")
+        return []
     foreign = [name for name in others if name not in manifest["files"]]
     if foreign:
         raise ParameterError(
@@ -69,9 +74,9 @@ def read_manifest(where: str, folder: pathlib.Path) -> dict | None:
     """The manifest of ``folder`` (keys "command", "version", "files"), None when it has none;
     raises ParameterError for a file of that name that is not one."""
     path = folder / MANIFEST
-    if not path.exists():
-        return None
     try:
+        if not path.exists():
+            return None
         manifest = json.loads(path.read_text())
         files = manifest["files"]
         if files is not None and not (isinstance(files, list)
@@ -92,7 +97,12 @@ def check_folder_name(where: str, folder: str) -> pathlib.Path:
         raise ParameterError(f"{where}={folder!r} is empty: give the path of a folder, "
                              "e.g. results/paper")
     path = pathlib.Path(folder)
-    if path.exists() and not path.is_dir():
+    try:
+        is_file = path.exists() and not path.is_dir()
+    except OSError as error:
+        raise ParameterError(f"{where}={folder!r} cannot be used ({error.strerror}): give "
+                             "a shorter path to a folder you can write to") from None
+    if is_file:
         raise ParameterError(
             f"{where}={folder!r} is an existing file, not a folder: give the path of a new "
             f"or empty folder, e.g. {path.with_name(path.stem + '-results')}")
@@ -144,6 +154,7 @@ def claim(where: str, folder: str, command: list[str], version: str) -> Claim:
 def record(folder: pathlib.Path, command: list[str], version: str) -> list[str]:
     """List the files a finished run wrote into ``folder`` (everything but the manifest, by
     ``claim``'s rule), write them into its manifest and return them, sorted."""
-    written = sorted(entry.name for entry in folder.iterdir() if entry.name != MANIFEST)
+    written = sorted(entry.name for entry in folder.iterdir()
+                     if entry.name not in (MANIFEST, MANIFEST + ".tmp"))
     write_manifest(folder, command, version, written)
     return written

@@ -29,7 +29,11 @@ SENSIBLE = {
     "damping": (0.0, 1e8, "N s/m", "car dampers are 1e2-1e4 N s/m"),
     "force": (0.0, 1e8, "N", "a car's damper or actuator gives up to about 1e4 N"),
     "time_constant": (0.0, 1e3, "s", "valves and actuators switch in 1-50 ms"),
-    "road_height": (0.0, 10.0, "m", "road steps, bumps and waves are below 0.5 m"),
+    "displacement": (0.0, 10.0, "m", "road heights, suspension travel and sensor offsets are "
+                     "below 0.5 m"),
+    "state": (0.0, 100.0, "m or m/s", "a car's displacements stay below 0.5 m, its velocities "
+              "below 5 m/s"),
+    "relative_damping": (0.0, 100.0, "-", "cars ride at GAMT 0.2-0.5"),
     "length": (1e-4, 1e5, "m", "from a pothole to a 100 km road"),
     "diameter": (1e-4, 1.0, "m", "damper pistons are 20-60 mm across"),
     "flow_rate": (1e-9, 1.0, "m^3/s", "damper valves pass 1e-4 to 1e-2 m^3/s"),
@@ -40,9 +44,9 @@ SENSIBLE = {
     "pressure_fraction": (1e-6, 1e3, "-", "the seed's open bypass: 0.01"),
     "suspension_speed": (1e-3, 100.0, "m/s", "suspension speeds stay below about 3 m/s"),
     "speed": (1e-3, 1e3, "m/s", "cars drive at 1-70 m/s"),
-    "sweep_rate": (0.0, 1e6, "Hz/s", "the seed sweeps at 0.2 Hz/s"),
-    "frequency": (0.0, 1e6, "Hz", "ride and handling lie below 100 Hz"),
-    "time": (0.0, 1e8, "s", "a run lasts seconds to hours"),
+    "sweep_rate": (1e-9, 1e6, "Hz/s", "the seed sweeps at 0.2 Hz/s"),
+    "frequency": (1e-6, 1e4, "Hz", "ride and handling lie below 100 Hz"),
+    "time": (1e-9, 1e8, "s", "a run lasts seconds to hours"),
 }
 """Sensible magnitude range of each physical quantity: (smallest nonzero |value|, largest
 |value|, SI unit, what is usual). The ranges are wide (lab rigs, scale models and trucks fit);
@@ -135,17 +139,40 @@ def _check_range(where, value, array, kind):
             f"({allowed} {unit} in magnitude; {usual}): check the value and its unit ({unit})")
 
 
-def check_shapes(owner: str, component, names) -> tuple[int, ...]:
-    """The broadcast shape of the fields ``names`` of ``component`` (its batch shape),
-    refusing shapes that do not broadcast together, as ``simulate`` would."""
-    shapes = {name: np.shape(getattr(component, name)) for name in names}
+def broadcast_shape(owner: str, what: str, shapes: dict) -> tuple[int, ...]:
+    """The broadcast shape of ``shapes`` ({name: shape}), refusing shapes that do not
+    broadcast together; ``what`` names them in the message (e.g. "the array fields")."""
     try:
         return np.broadcast_shapes(*shapes.values())
     except ValueError:
         listed = ", ".join(f"`{k}` {v}" for k, v in shapes.items() if v)
         raise ParameterError(
-            f"{owner}: the array fields do not broadcast together ({listed}); give them equal "
-            "shapes, or shapes like (n, 1) and (1, m) for a grid of cases") from None
+            f"{owner}: {what} do not broadcast together ({listed}); give them equal shapes, or "
+            "shapes like (n, 1) and (1, m) for a grid of cases") from None
+
+
+def check_shapes(owner: str, component, names) -> tuple[int, ...]:
+    """The broadcast shape of the fields ``names`` of ``component`` (its batch shape),
+    refusing shapes that do not broadcast together, as ``simulate`` would."""
+    return broadcast_shape(owner, "the array fields",
+                           {name: np.shape(getattr(component, name)) for name in names})
+
+
+def check_fields(component, rules) -> None:
+    """Validate the fields of ``component`` named in ``rules`` ({name: (rule, kind)}, see
+    ``check_number``) in place, and that its ``batch_fields`` broadcast together."""
+    owner = type(component).__name__
+    for name, (rule, kind) in rules.items():
+        object.__setattr__(component, name, check_number(owner, name, getattr(component, name),
+                                                         rule, kind=kind))
+    check_shapes(owner, component, component.batch_fields)
+
+
+def _closest(value, choices: list) -> str:
+    """"; did you mean X?" for the choice closest to ``value`` (same letters first), or ""."""
+    close = [c for c in choices if c.lower() == str(value).lower()] or \
+        difflib.get_close_matches(str(value), choices, n=1)
+    return f"; did you mean {close[0]!r}?" if close else ""
 
 
 def check_choice(owner: str, name: str, value, choices: Iterable[str]) -> str:
@@ -153,21 +180,15 @@ def check_choice(owner: str, name: str, value, choices: Iterable[str]) -> str:
     choices = list(choices)
     if isinstance(value, str) and value in choices:
         return value
-    close = [c for c in choices if c.lower() == str(value).lower()] or \
-        difflib.get_close_matches(str(value), choices, n=1)
-    suggestion = f"; did you mean {close[0]!r}?" if close else ""
     raise ParameterError(
-        f"{owner}: `{name}`={value!r} is not one of {choices}{suggestion}")
+        f"{owner}: `{name}`={value!r} is not one of {choices}{_closest(value, choices)}")
 
 
 def unknown_key(owner: str, what: str, key, known: Iterable[str], hint: str = ""):
     """The ``UnknownKeyError`` for a name ``key`` that is not among ``known`` (a signal, a
     metric), with the closest known name and the list (to raise)."""
     known = list(known)
-    close = [k for k in known if k.lower() == str(key).lower()] or \
-        difflib.get_close_matches(str(key), known, n=1)
-    suggestion = f"; did you mean {close[0]!r}?" if close else ""
-    return UnknownKeyError(f"{owner}: no {what} {key!r}{suggestion}{hint} (known: "
+    return UnknownKeyError(f"{owner}: no {what} {key!r}{_closest(key, known)}{hint} (known: "
                            f"{', '.join(known)})")
 
 

@@ -16,7 +16,7 @@ import sys
 from typing import NamedTuple
 
 from . import __version__, _output
-from .exceptions import ParameterError
+from .exceptions import IncompatibleComponentsError, ParameterError, SimulationError
 
 KMH = 1.0 / 3.6
 """One km/h in m/s [m/s]."""
@@ -94,10 +94,13 @@ def check_range(command: str, option: str, value, rule: Range):
     value : float or int - the value given [rule.unit]
     rule : Range - the values allowed [-]
     """
-    if math.isfinite(value) and rule.holds(value):
+    try:
+        finite = math.isfinite(value)
+    except OverflowError:  # an integer beyond the float range
+        finite = False
+    if finite and rule.holds(value):
         return value
-    problem = (f"must be {rule.describe()}" if math.isfinite(value)
-               else "is not a finite number")
+    problem = f"must be {rule.describe()}" if finite else "is not a finite number"
     unit = "" if rule.unit == "-" else f" {rule.unit}"
     raise ParameterError(f"{command}: `{option}`={value!r}{unit} {problem} ({rule.why}); "
                          f"give e.g. {option} {rule.example}")
@@ -365,15 +368,19 @@ def parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     """Run the command line ``argv`` (default ``sys.argv[1:]``); returns the exit code (2 for
-    a bad input, its message on stderr)."""
+    a bad input, 1 for a run that failed or could not write its files; the message on
+    stderr)."""
     argv = sys.argv[1:] if argv is None else list(argv)
     args = parser().parse_args(argv)
     args.command_line = ["semiactive", *argv]
     try:
         return args.run(args)
-    except ParameterError as error:
+    except (ParameterError, IncompatibleComponentsError) as error:
         print(f"semiactive: {error}", file=sys.stderr)
         return 2
+    except (SimulationError, OSError) as error:
+        print(f"semiactive: the run failed: {error}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

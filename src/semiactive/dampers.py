@@ -30,7 +30,7 @@ import numpy as np
 
 from . import hydraulics
 from .chambers import ChamberModel
-from ._validation import check_choice, check_number, check_shapes
+from ._validation import check_choice, check_fields
 from .exceptions import ParameterError
 
 _NO_TABLE = np.zeros((2, 2))
@@ -113,15 +113,6 @@ class Damper:
                 and not np.any(np.asarray(getattr(self, "time_constant", 0.0)) > 0.0))
 
 
-def _check_fields(owner, damper, rules):
-    """Validate the fields named in ``rules`` ({name: (rule, kind)}) and that the batch
-    fields broadcast together."""
-    for name, (rule, kind) in rules.items():
-        object.__setattr__(damper, name, check_number(owner, name, getattr(damper, name),
-                                                      rule, kind=kind))
-    check_shapes(owner, damper, damper.batch_fields)
-
-
 def _check_range(owner, damper):
     c_min, c_max = np.broadcast_arrays(damper.c_min, damper.c_max)
     if np.any(c_min > c_max):
@@ -152,7 +143,7 @@ class Linear(Damper):
     target_law: ClassVar = staticmethod(_linear_target)
 
     def __post_init__(self):
-        _check_fields("Linear", self, {"coefficient": ("non_negative", "damping")})
+        check_fields(self, {"coefficient": ("non_negative", "damping")})
 
     vector_fields: ClassVar[tuple[str, ...]] = ("coefficient",)
 
@@ -187,7 +178,7 @@ class TwoState(Damper):
     target_law: ClassVar = staticmethod(_two_state_target)
 
     def __post_init__(self):
-        _check_fields(type(self).__name__, self, {"c_min": ("non_negative", "damping"),
+        check_fields(self, {"c_min": ("non_negative", "damping"),
                                                   "c_max": ("non_negative", "damping"),
                                                   "time_constant": ("non_negative",
                                                                     "time_constant")})
@@ -249,7 +240,7 @@ class Active(Damper):
     coefficient_law: ClassVar = staticmethod(_active_coefficient)
 
     def __post_init__(self):
-        _check_fields("Active", self, {"max_force": ("positive", "force"),
+        check_fields(self, {"max_force": ("positive", "force"),
                                        "time_constant": ("non_negative", "time_constant")})
 
     def coefficient_range(self):
@@ -357,7 +348,7 @@ class Hydraulic(Damper):
     out_of_range_law: ClassVar = staticmethod(_hydraulic_out_of_range)
 
     def __post_init__(self):
-        _check_fields("Hydraulic", self, {
+        check_fields(self, {
             "piston_diameter": ("positive", "diameter"),
             "rod_diameter": ("non_negative", "diameter"),
             "flow_rate": ("positive", "flow_rate"), "pressure_drop": ("positive", "pressure"),

@@ -104,6 +104,8 @@ class Result:
         """``index`` as the position of one case of the batch, from 0 (negative counts from the
         end), refusing what is not an integer or outside the batch [-]."""
         try:
+            if isinstance(index, (bool, np.bool_)):
+                raise TypeError
             position = operator.index(index)
         except TypeError:
             raise ParameterError(

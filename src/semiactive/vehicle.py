@@ -113,7 +113,8 @@ def damping_for_gamt(car: QuarterCar, relative_damping):
     """
     omega_body = _body_frequency("damping_for_gamt", car)
     relative_damping = check_number("damping_for_gamt", "relative_damping", relative_damping,
-                                    "non_negative", fix="give GAMT, e.g. 0.3")
+                                    "non_negative", kind="relative_damping",
+                                    fix="give GAMT, e.g. 0.3")
     return relative_damping * 2 * car.sprung_mass * omega_body
 
 

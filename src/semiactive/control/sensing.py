@@ -89,14 +89,15 @@ class Sensing:
         check_choice("Sensing", "mode", self.mode, MODES)
         check_choice("Sensing", "neutral_estimation", self.neutral_estimation,
                      NEUTRAL_ESTIMATIONS)
-        for name, rule, unit in (("deflection_noise", "non_negative", "m"),
-                                 ("body_acceleration_noise", "non_negative", "m/s^2"),
-                                 ("wheel_acceleration_noise", "non_negative", "m/s^2"),
-                                 ("derivative_cutoff", "positive", "Hz"),
-                                 ("integration_cutoff", "positive", "Hz"),
-                                 ("neutral_offset", "finite", "m"),
-                                 ("neutral_time_constant", "positive", "s")):
-            value = check_number("Sensing", name, getattr(self, name), rule, unit)
+        for name, rule, unit, kind in (
+                ("deflection_noise", "non_negative", "m", "displacement"),
+                ("body_acceleration_noise", "non_negative", "m/s^2", None),
+                ("wheel_acceleration_noise", "non_negative", "m/s^2", None),
+                ("derivative_cutoff", "positive", "Hz", "frequency"),
+                ("integration_cutoff", "positive", "Hz", "frequency"),
+                ("neutral_offset", "finite", "m", "displacement"),
+                ("neutral_time_constant", "positive", "s", "time_constant")):
+            value = check_number("Sensing", name, getattr(self, name), rule, unit, kind=kind)
             if not isinstance(value, float):
                 raise ParameterError(f"Sensing: `{name}` must be one number, not an array")
             object.__setattr__(self, name, value)

@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from .. import metrics
-from .._validation import check_choice, check_number
+from .._validation import broadcast_shape, check_choice, check_number
 from ..control.base import Controller
 from ..dampers import Damper
 from ..exceptions import IncompatibleComponentsError, ParameterError
@@ -109,13 +109,8 @@ def broadcast(components: dict) -> Batch:
     for prefix, component in components.items():
         for field in component.batch_fields:
             arrays[f"{prefix}.{field}"] = np.asarray(getattr(component, field))
-    try:
-        shape = np.broadcast_shapes(*(a.shape for a in arrays.values()))
-    except ValueError:
-        shapes = ", ".join(f"{k}: {a.shape}" for k, a in arrays.items() if a.ndim)
-        raise ParameterError(
-            f"simulate: the array parameters do not broadcast together ({shapes}); give them "
-            "equal shapes, or shapes like (n, 1) and (1, m) for a grid of cases") from None
+    shape = broadcast_shape("simulate", "the array parameters of the components",
+                            {k: a.shape for k, a in arrays.items()})
     values = {k: np.broadcast_to(a, shape).reshape(-1) for k, a in arrays.items()}
     swept = tuple(k for k, a in arrays.items() if a.ndim > 0)
     return Batch(tuple(shape), values, swept)
@@ -332,17 +327,19 @@ def check_road_step(road, dt):
             f"({ROAD_SAMPLES_PER_PERIOD} steps per period), or smooth the road")
 
 
-def control_diagnostics(controller, period_steps, delay_steps, n_steps):
+def control_diagnostics(controller, period_steps, delay_steps, n_steps, dt):
     """The diagnostic of a law whose demand acts fewer than twice within the run of
-    ``n_steps`` steps (its samples every ``period_steps``, each acting ``delay_steps`` later):
-    its first demand is then held to the end; empty when it acts at least twice."""
+    ``n_steps`` steps of ``dt`` [s] (its samples every ``period_steps``, each acting
+    ``delay_steps`` later): its first demand is then held to the end; empty when it acts at
+    least twice."""
     acting = (n_steps - delay_steps) // period_steps + 1
     if acting >= 2:
         return ()
     name = type(controller).__name__
     return (f"control: the {name} law's demand acts {acting} time(s) within the run (`period`="
-            f"{period_steps} steps, `delay`={delay_steps} steps, {n_steps} steps): its first "
-            "demand is held to the end; give a shorter `period` or `delay`, or a longer run",)
+            f"{period_steps * dt:g} s, `delay`={delay_steps * dt:g} s, run {n_steps * dt:g} s): "
+            "its first demand is held to the end; give a shorter `period` or `delay`, or a "
+            "longer run",)
 
 
 def road_diagnostics(road, duration):
@@ -393,30 +390,38 @@ def choose_integrator(integrator, damper):
     return EXACT
 
 
+def choice_list(name, values, choices, example, default):
+    """The distinct names of the list ``values`` (the keyword ``name`` of simulate), each one of
+    ``choices``; a string, or anything not a list of names, is refused with ``example`` and
+    what None means (``default``)."""
+    try:
+        items = None if isinstance(values, str) else list(values)
+    except TypeError:
+        items = None
+    if items is None:
+        raise ParameterError(
+            f"simulate: `{name}`={values!r} must be a list of names, e.g. [{example!r}], "
+            f"or None for {default}")
+    for item in items:
+        check_choice("simulate", name, item, choices)
+    return tuple(dict.fromkeys(items))
+
+
 def kept_signals(signals):
     """The names of the histories to keep (None: all)."""
     if signals is None:
         return SIGNAL_NAMES
-    if isinstance(signals, str) or not hasattr(signals, "__iter__"):
-        raise ParameterError(
-            f"simulate: `signals`={signals!r} must be a list of signal names, e.g. "
-            "['body_acceleration'], [] for none or None for all")
-    for name in signals:
-        check_choice("simulate", "signals", name, SIGNAL_NAMES)
-    return tuple(dict.fromkeys(signals))
+    return choice_list("signals", signals, SIGNAL_NAMES, "body_acceleration",
+                       "all ([] keeps none)")
 
 
 def summary_metrics(summary, weighting):
     """The summary metrics to stream (None: the default set of ``signals.summary_keys``)."""
     if summary is None:
         return summary_keys(weighting is not None)
-    if isinstance(summary, str) or not hasattr(summary, "__iter__"):
-        raise ParameterError(
-            f"simulate: `summary`={summary!r} must be a list of metric names, e.g. "
-            "['body_acceleration_rms'], or None for the default set")
-    keys = tuple(dict.fromkeys(summary))
+    keys = choice_list("summary", summary, all_metric_keys(), "body_acceleration_rms",
+                       "the default set")
     for key in keys:
-        check_choice("simulate", "summary", key, all_metric_keys())
         if key in WEIGHTED_METRICS and weighting is None:
             raise ParameterError(
                 f"simulate: `summary` asks for {key!r} but `comfort_weighting` is None; give "
@@ -430,16 +435,18 @@ def initial_states(initial_state, batch, road):
         variants, road_of_case = batch.distinct({"road": road})
         start = np.array([[v.displacement(0.0), v.velocity(0.0)] for (v,) in variants])
         return np.ascontiguousarray(start[road_of_case][:, [0, 1, 0, 1]])
+    if initial_state is None:
+        return np.zeros((batch.size, 4))
     try:
-        state0 = np.zeros(4) if initial_state is None else check_number(
-            "simulate", "initial_state", initial_state)
-    except ParameterError:
-        state0 = None
-    if np.shape(state0) != (4,):
+        shape = np.shape(initial_state)
+    except ValueError:  # a ragged sequence
+        shape = None
+    if shape != (4,):
         raise ParameterError(
             f"simulate: `initial_state`={initial_state!r} must be 4 finite numbers "
             "[body displacement m, body velocity m/s, wheel displacement m, wheel velocity m/s] "
             'or "road"')
+    state0 = check_number("simulate", "initial_state", initial_state, kind="state")
     return np.tile(state0, (batch.size, 1))
 
 
@@ -512,7 +519,8 @@ def plan(car, damper, controller, road, *, duration, dt, signals, integrator, in
         levels=batch.columns(damper.levels()), time_constant=time_constant,
         initial_state=initial_states(initial_state, batch, road), sos=sos,
         static_load=static_load, comfort_weighting=comfort_weighting,
-        diagnostics=(control_diagnostics(controller, period_steps, delay_steps, time.size - 1)
+        diagnostics=(control_diagnostics(controller, period_steps, delay_steps, time.size - 1,
+                                         dt)
                      + road_diagnostics(road, float(time[-1]))))
 
 

@@ -11,23 +11,13 @@ from typing import ClassVar
 
 import numpy as np
 
-from .._validation import check_number, check_shapes
+from .._validation import check_fields
 from ..exceptions import ParameterError
 from .base import Road
 
 
 def _time(time) -> np.ndarray:
     return np.asarray(time, dtype=float)
-
-
-def _check_fields(road, rules):
-    """Validate the fields named in ``rules`` ({name: (rule, kind)}) of ``road`` in place and
-    that its batch fields broadcast together."""
-    owner = type(road).__name__
-    for name, (rule, kind) in rules.items():
-        object.__setattr__(road, name, check_number(owner, name, getattr(road, name), rule,
-                                                    kind=kind))
-    check_shapes(owner, road, road.batch_fields)
 
 
 def haversine_rise(phase):
@@ -61,7 +51,7 @@ class Chirp(Road):
         "amplitude", "start_frequency", "end_frequency", "sweep_rate")
 
     def __post_init__(self):
-        _check_fields(self, {"amplitude": ("finite", "road_height"),
+        check_fields(self, {"amplitude": ("finite", "displacement"),
                              "start_frequency": ("positive", "frequency"),
                              "end_frequency": ("positive", "frequency"),
                              "sweep_rate": ("positive", "sweep_rate")})
@@ -124,7 +114,7 @@ class Sine(Road):
     batch_fields: ClassVar[tuple[str, ...]] = ("amplitude", "frequency", "phase")
 
     def __post_init__(self):
-        _check_fields(self, {"amplitude": ("finite", "road_height"),
+        check_fields(self, {"amplitude": ("finite", "displacement"),
                              "frequency": ("positive", "frequency"), "phase": ("finite", None)})
 
     @property
@@ -159,7 +149,7 @@ class Step(Road):
     onset_field: ClassVar[str] = "time"
 
     def __post_init__(self):
-        _check_fields(self, {"height": ("finite", "road_height"),
+        check_fields(self, {"height": ("finite", "displacement"),
                              "time": ("non_negative", "time"),
                              "rise_time": ("non_negative", "time")})
 
@@ -210,7 +200,7 @@ class Bump(Road):
     onset_field: ClassVar[str] = "start_time"
 
     def __post_init__(self):
-        _check_fields(self, {"height": ("finite", "road_height"),
+        check_fields(self, {"height": ("finite", "displacement"),
                              "length": ("positive", "length"), "speed": ("positive", "speed"),
                              "start_time": ("non_negative", "time")})
 
