@@ -176,7 +176,8 @@ def displacement_psd(spatial_frequency, gd_n0, waviness=ISO_WAVINESS):
     waviness = check_number("displacement_psd", "waviness", waviness, "positive")
     with np.errstate(over="ignore", under="ignore", invalid="ignore"):
         psd = gd_n0 * (np.asarray(n) / REFERENCE_FREQUENCY) ** -waviness
-    return _representable("displacement_psd", psd, "Gd(n) [m^3]", "waviness", zero_ok=True)
+    return _representable("displacement_psd", psd, "Gd(n) [m^3]",
+                          ("gd_n0", "spatial_frequency", "waviness"), zero_ok=True)
 
 
 def angular_psd_level(gd_n0, waviness=ISO_WAVINESS):
@@ -189,7 +190,8 @@ def angular_psd_level(gd_n0, waviness=ISO_WAVINESS):
     gd_n0 = check_number("angular_psd_level", "gd_n0", gd_n0, "positive", "m^3")
     waviness = check_number("angular_psd_level", "waviness", waviness, "positive")
     level = gd_n0 * (2 * math.pi * REFERENCE_FREQUENCY) ** waviness / (2 * math.pi)
-    return _representable("angular_psd_level", level, "Gd(Omega0) [m^3/rad]", "waviness")
+    return _representable("angular_psd_level", level, "Gd(Omega0) [m^3/rad]",
+                          ("gd_n0", "waviness"))
 
 
 def spatial_psd_level(gd_omega0, waviness=ISO_WAVINESS):
@@ -205,25 +207,26 @@ def spatial_psd_level(gd_omega0, waviness=ISO_WAVINESS):
     with np.errstate(divide="ignore", over="ignore", under="ignore"):
         level = (gd_omega0 * (2 * math.pi)
                  / np.float64(2 * math.pi * REFERENCE_FREQUENCY) ** waviness)
-    return _representable("spatial_psd_level", level, "Gd(n0) [m^3]", "waviness")
+    return _representable("spatial_psd_level", level, "Gd(n0) [m^3]", ("gd_omega0", "waviness"))
 
 
-def _representable(owner: str, value, what: str, culprit: str, zero_ok: bool = False):
+def _representable(owner: str, value, what: str, culprits: tuple, zero_ok: bool = False):
     """``value`` unless float64 could not hold it: ParameterError if an element is inf or NaN
     (overflow) or, unless ``zero_ok``, 0 (underflow of a quantity that is > 0).
 
     owner : str - function computing the value, for the message [-]
     value : float or ndarray - the result [unit of what]
     what : str - name and unit of the result, for the message [-]
-    culprit : str - the argument whose extreme value causes it [-]
+    culprits : tuple of str - the arguments whose extreme values can cause it [-]
     zero_ok : bool - accept 0, where an underflow is harmless (a PSD far above its band) [-]
     """
     array = np.asarray(value)
     if np.all(np.isfinite(array) & ((array > 0) | zero_ok)):
         return float(array) if array.ndim == 0 else array
+    names = ", ".join(f"`{name}`" for name in culprits)
     raise ParameterError(f"{owner}: {what} is not representable in float64 (it overflows to "
-                         f"inf or underflows to 0): use a moderate `{culprit}` (the ISO "
-                         "classes have 2)")
+                         f"inf or underflows to 0): use moderate values of {names} (the ISO "
+                         "classes have waviness 2, Gd(n0) 1e-6 to 1e-1 m^3)")
 
 
 def _psd_integral(gd_n0, n_low, n_high, waviness):
