@@ -109,6 +109,23 @@ def check_folder_name(where: str, folder: str) -> pathlib.Path:
     return path
 
 
+def check_folder(where: str, folder: str):
+    """(folder as a Path, its manifest or None, the earlier run's files to remove) when
+    ``folder`` can be claimed; raises ParameterError, changing nothing, when it is a file,
+    cannot be read or holds files the command line did not write. A folder that does not
+    exist yet can be claimed (manifest None, nothing to remove)."""
+    path = check_folder_name(where, folder)
+    if not path.is_dir():
+        return path, None, []
+    try:
+        entries = [entry.name for entry in path.iterdir()]
+    except OSError as error:
+        raise ParameterError(f"{where}={folder!r} cannot be read ({error.strerror}): give a "
+                             "folder you can write to") from None
+    manifest = read_manifest(where, path)
+    return path, manifest, stale_files(where, folder, entries, manifest)
+
+
 def write_manifest(folder: pathlib.Path, command: list[str], version: str, files) -> None:
     """Write the manifest of ``folder`` atomically; ``files`` None marks a run under way."""
     temporary = folder / (MANIFEST + ".tmp")
@@ -130,13 +147,11 @@ def claim(where: str, folder: str, command: list[str], version: str) -> Claim:
     path = check_folder_name(where, folder)
     try:
         path.mkdir(parents=True, exist_ok=True)
-        entries = [entry.name for entry in path.iterdir()]
     except OSError as error:
-        raise ParameterError(f"{where}={folder!r} cannot be created or read "
-                             f"({error.strerror}): give a folder in a place you can write to, "
-                             "e.g. under your home folder") from None
-    manifest = read_manifest(where, path)
-    stale = stale_files(where, folder, entries, manifest)
+        raise ParameterError(f"{where}={folder!r} cannot be created ({error.strerror}): give "
+                             "a folder in a place you can write to, e.g. under your home "
+                             "folder") from None
+    path, manifest, stale = check_folder(where, folder)
     try:
         write_manifest(path, command, version, None)
     except OSError as error:

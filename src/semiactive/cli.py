@@ -206,7 +206,7 @@ def _paper(args) -> int:
         check_range(command, option, getattr(args, option[2:].replace("-", "_")), rule)
     if args.profile is not None:
         check_readable_file(command, "--profile", args.profile)
-    _output.check_folder_name(f"{command}: `--out`", args.out)
+    _output.check_folder(f"{command}: `--out`", args.out)  # before the heavy imports
 
     from .report.paper import write_paper
     from .roads import Chirp
@@ -251,7 +251,7 @@ def _compare(args) -> int:
             f"{args.seeds} x {steps:.3g} steps (`--duration`={args.duration:g} s / "
             f"`--dt`={args.dt:g} s), more than {ISO_CASE_STEPS:.0e}: give fewer speeds or "
             "seeds, a shorter duration or a larger step")
-    _output.check_folder_name(f"{command}: `--out`", args.out)
+    _output.check_folder(f"{command}: `--out`", args.out)  # before the heavy imports
 
     from .engine.batch import check_road_step
     from .parameter_sets import parameter_sets
