@@ -155,6 +155,32 @@ def test_every_accepted_component_runs_to_a_finite_result_or_is_refused_by_name(
         assert np.all(np.isfinite(values)), key
 
 
+SENSING_FIELDS = [f for f in _fields(sa.control.Sensing) if f not in ("mode", "seed",
+                                                                      "neutral_estimation")]
+
+
+@given(data=st.data())
+def test_accepted_production_sensing_runs_to_a_finite_result_or_is_refused_by_name(data):
+    drawn = data.draw(st.lists(st.sampled_from(SENSING_FIELDS), min_size=1, max_size=3,
+                               unique=True), label="fields")
+    changes = {field: data.draw(plausible(), label=field) for field in drawn}
+    estimation = data.draw(st.sampled_from(["none", "at_stops", "filtered"]), label="neutral")
+    try:
+        sensing = sa.control.Sensing(mode="production", seed=1, neutral_estimation=estimation,
+                                     **changes)
+    except OWN_ERRORS as error:
+        assert _names_argument(error, drawn), str(error)
+        return
+    law = sa.control.Skyhook(period=2e-3, sensing=sensing)
+    try:
+        result = _run(law)
+    except OWN_ERRORS as error:
+        assert "non-finite" not in str(error) and "`" in str(error), str(error)
+        return
+    for key, values in result.summary.items():
+        assert np.all(np.isfinite(values)), key
+
+
 def test_a_huge_parameter_is_refused_by_name_not_blamed_on_the_step():
     for build, field in ((lambda: dataclasses.replace(CAR, tyre_damping=1e300), "tyre_damping"),
                          (lambda: dataclasses.replace(CAR, sprung_mass=1e-300), "sprung_mass"),
