@@ -141,8 +141,9 @@ def _suggested_precharge(message):
 
 def test_low_precharge_reports_a_cavitation_risk_with_a_precharge_that_avoids_it(car):
     road = sa.roads.Step(height=0.02)  # ~1 m/s of compression on the default 57 cm^3 chambers
-    low = sa.simulate(car, linear_hydraulic(precharge_pressure=2e5), sa.control.Passive(), road,
-                      duration=1.5, dt=DT)
+    with pytest.warns(sa.SemiactiveWarning, match="cavitation risk"):
+        low = sa.simulate(car, linear_hydraulic(precharge_pressure=2e5), sa.control.Passive(),
+                          road, duration=1.5, dt=DT)
     assert len(low.diagnostics) == 1
     message = low.diagnostics[0]
     assert "cavitation risk" in message and "non-physical" in message

@@ -71,7 +71,7 @@ def test_fast_hydraulic_engine_agrees_with_the_exact_valve_solve(car, critical):
 
 def test_valve_opening_follows_its_first_order_lag(car):
     tau = 0.01
-    damper = sa.dampers.Hydraulic(critical_flow_number=1e6, time_constant=tau)
+    damper = sa.dampers.Hydraulic(critical_flow_number=1e6, time_constant=tau, max_speed=10.0)
     result = sa.simulate(car, damper, sa.control.SignSwitching(), sa.roads.Chirp(),
                          signals=["valve_opening", "damping_demand"])
     demand = result["damping_demand"][0]

@@ -390,17 +390,17 @@ def choose_integrator(integrator, damper):
     return EXACT
 
 
-def choice_list(name, values, choices, example, default):
+def choice_list(name, values, choices, what, example, default):
     """The distinct names of the list ``values`` (the keyword ``name`` of simulate), each one of
-    ``choices``; a string, or anything not a list of names, is refused with ``example`` and
-    what None means (``default``)."""
+    ``choices``; a string, or anything not a list of names, is refused naming ``what`` they
+    are, with ``example`` and what None means (``default``)."""
     try:
         items = None if isinstance(values, str) else list(values)
     except TypeError:
         items = None
     if items is None:
         raise ParameterError(
-            f"simulate: `{name}`={values!r} must be a list of names, e.g. [{example!r}], "
+            f"simulate: `{name}`={values!r} must be a list of {what} names, e.g. [{example!r}], "
             f"or None for {default}")
     for item in items:
         check_choice("simulate", name, item, choices)
@@ -411,7 +411,7 @@ def kept_signals(signals):
     """The names of the histories to keep (None: all)."""
     if signals is None:
         return SIGNAL_NAMES
-    return choice_list("signals", signals, SIGNAL_NAMES, "body_acceleration",
+    return choice_list("signals", signals, SIGNAL_NAMES, "signal", "body_acceleration",
                        "all ([] keeps none)")
 
 
@@ -419,7 +419,7 @@ def summary_metrics(summary, weighting):
     """The summary metrics to stream (None: the default set of ``signals.summary_keys``)."""
     if summary is None:
         return summary_keys(weighting is not None)
-    keys = choice_list("summary", summary, all_metric_keys(), "body_acceleration_rms",
+    keys = choice_list("summary", summary, all_metric_keys(), "metric", "body_acceleration_rms",
                        "the default set")
     for key in keys:
         if key in WEIGHTED_METRICS and weighting is None:
