@@ -75,7 +75,9 @@ def lqr_design(car, acceleration_weight, deflection_weight, tyre_weight, force_w
     n = acceleration_weight * c / m1
     r = acceleration_weight / m1**2 + force_weight
     try:
-        p = scipy.linalg.solve_continuous_are(a, b[:, None], q, np.array([[r]]), s=n[:, None])
+        with np.errstate(all="ignore"):  # a failure is reported below, in our own words
+            p = scipy.linalg.solve_continuous_are(a, b[:, None], q, np.array([[r]]),
+                                                  s=n[:, None])
     except (ValueError, np.linalg.LinAlgError) as error:
         p, reason = None, str(error).split(";")[0]
     else:
