@@ -72,26 +72,44 @@ CONSTRUCTORS = {  # every public component class, and the fields it needs given
 }
 
 
-def _build(cls, base, changes):
-    return cls(**{**base, **changes})
-
-
 def _names_argument(error, names):
     text = str(error)
     return any(f"`{name}`" in text for name in names)
+
+
+def _built_or_refused(data, cls, base, fields, values, max_size):
+    """``cls(**base)`` with 1 to ``max_size`` of ``fields`` drawn from ``values``: (the
+    component, the drawn fields), or (None, fields) after checking that the refusal names one
+    of them."""
+    drawn = data.draw(st.lists(st.sampled_from(fields), min_size=1, max_size=max_size,
+                               unique=True), label="fields")
+    changes = {field: data.draw(values, label=field) for field in drawn}
+    try:
+        return cls(**{**base, **changes}), drawn
+    except OWN_ERRORS as error:
+        assert _names_argument(error, drawn), str(error)
+        return None, drawn
+
+
+def _check_run_is_finite_or_refused_by_name(component):
+    """Run ``component`` (see ``_run``): every summary metric finite, or a refusal of the
+    package's own naming an argument, never its non-finite fallback."""
+    try:
+        result = _run(component)
+    except OWN_ERRORS as error:  # a run may be refused (a step too large), never fail inside
+        assert "non-finite" not in str(error), str(error)
+        assert "`" in str(error), str(error)
+        return
+    for key, values in result.summary.items():
+        assert np.all(np.isfinite(values)), key
 
 
 @pytest.mark.parametrize("name", CONSTRUCTORS)
 @given(data=st.data())
 def test_every_constructor_refuses_a_bad_field_by_name_or_stores_a_number(name, data):
     cls, base = CONSTRUCTORS[name]
-    fields = data.draw(st.lists(st.sampled_from(_fields(cls)), min_size=1, max_size=2,
-                                unique=True), label="fields")
-    changes = {field: data.draw(anything(), label=field) for field in fields}
-    try:
-        component = _build(cls, base, changes)
-    except OWN_ERRORS as error:
-        assert _names_argument(error, fields), str(error)
+    component, fields = _built_or_refused(data, cls, base, _fields(cls), anything(), 2)
+    if component is None:
         return
     for field in fields:
         value = getattr(component, field)
@@ -137,22 +155,9 @@ def _run(component, duration=0.2, dt=1e-3, **options):
 def test_every_accepted_component_runs_to_a_finite_result_or_is_refused_by_name(name, data):
     cls, base = CONSTRUCTORS[name]
     fields = [f for f in _fields(cls) if f not in TIMING and f not in ("sizing", "chambers")]
-    drawn = data.draw(st.lists(st.sampled_from(fields), min_size=1, max_size=3, unique=True),
-                      label="fields")
-    changes = {field: data.draw(plausible(), label=field) for field in drawn}
-    try:
-        component = _build(cls, base, changes)
-    except OWN_ERRORS as error:
-        assert _names_argument(error, drawn), str(error)
-        return
-    try:
-        result = _run(component)
-    except OWN_ERRORS as error:  # a run may be refused (a step too large), never fail inside
-        assert "non-finite" not in str(error), str(error)
-        assert "`" in str(error), str(error)
-        return
-    for key, values in result.summary.items():
-        assert np.all(np.isfinite(values)), key
+    component, _ = _built_or_refused(data, cls, base, fields, plausible(), 3)
+    if component is not None:
+        _check_run_is_finite_or_refused_by_name(component)
 
 
 SENSING_FIELDS = [f for f in _fields(sa.control.Sensing) if f not in ("mode", "seed",
@@ -161,24 +166,13 @@ SENSING_FIELDS = [f for f in _fields(sa.control.Sensing) if f not in ("mode", "s
 
 @given(data=st.data())
 def test_accepted_production_sensing_runs_to_a_finite_result_or_is_refused_by_name(data):
-    drawn = data.draw(st.lists(st.sampled_from(SENSING_FIELDS), min_size=1, max_size=3,
-                               unique=True), label="fields")
-    changes = {field: data.draw(plausible(), label=field) for field in drawn}
     estimation = data.draw(st.sampled_from(["none", "at_stops", "filtered"]), label="neutral")
-    try:
-        sensing = sa.control.Sensing(mode="production", seed=1, neutral_estimation=estimation,
-                                     **changes)
-    except OWN_ERRORS as error:
-        assert _names_argument(error, drawn), str(error)
-        return
-    law = sa.control.Skyhook(period=2e-3, sensing=sensing)
-    try:
-        result = _run(law)
-    except OWN_ERRORS as error:
-        assert "non-finite" not in str(error) and "`" in str(error), str(error)
-        return
-    for key, values in result.summary.items():
-        assert np.all(np.isfinite(values)), key
+    base = {"mode": "production", "seed": 1, "neutral_estimation": estimation}
+    sensing, _ = _built_or_refused(data, sa.control.Sensing, base, SENSING_FIELDS, plausible(),
+                                   3)
+    if sensing is not None:
+        _check_run_is_finite_or_refused_by_name(sa.control.Skyhook(period=2e-3,
+                                                                    sensing=sensing))
 
 
 def test_a_huge_parameter_is_refused_by_name_not_blamed_on_the_step():

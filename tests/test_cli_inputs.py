@@ -186,6 +186,20 @@ def check_refusal(code, stderr, stubs, given):
     assert stubs["calls"] == []  # refused before any work
 
 
+def accepted(stubs, places, drawn):
+    """Run the drawn command line: its options when it ran (exit 0, into a good folder), None
+    after checking its refusal (see ``check_refusal``)."""
+    command, given = drawn
+    stubs["calls"].clear()
+    code, _, stderr = run(argv_of(command, given, places))
+    event(f"exit code {code}")
+    if code != 0:
+        check_refusal(code, stderr, stubs, given)
+        return None
+    assert given.get("--out", "new") in GOOD_OUT
+    return given
+
+
 def whole_steps(duration, dt):
     steps = duration / dt
     return abs(steps - round(steps)) <= 1e-9 * steps
@@ -194,13 +208,9 @@ def whole_steps(duration, dt):
 @given(command_lines("paper", PAPER_OPTIONS))
 def test_every_paper_command_line_runs_on_checked_settings_or_is_refused_in_one_line(
         stubs, places, drawn):
-    command, given = drawn
-    stubs["calls"].clear()
-    code, _, stderr = run(argv_of(command, given, places))
-    event(f"exit code {code}")
-    if code != 0:
-        return check_refusal(code, stderr, stubs, given)
-    assert given.get("--out", "new") in GOOD_OUT
+    given = accepted(stubs, places, drawn)
+    if given is None:
+        return
     assert given.get("--profile", "good") == "good"
     [(_, settings, hydraulic, ride)] = stubs["calls"]
     assert settings.dt == float(given.get("--dt", 5e-4)) and 1e-5 <= settings.dt <= 1e-3
@@ -216,13 +226,9 @@ def test_every_paper_command_line_runs_on_checked_settings_or_is_refused_in_one_
 @given(command_lines("compare", COMPARE_OPTIONS))
 def test_every_compare_command_line_runs_on_checked_settings_or_is_refused_in_one_line(
         stubs, places, drawn):
-    command, given = drawn
-    stubs["calls"].clear()
-    code, _, stderr = run(argv_of(command, given, places))
-    event(f"exit code {code}")
-    if code != 0:
-        return check_refusal(code, stderr, stubs, given)
-    assert given.get("--out", "new") in GOOD_OUT
+    given = accepted(stubs, places, drawn)
+    if given is None:
+        return
     settings = stubs["calls"][0][1]
     assert [call[0] for call in stubs["calls"]] == (
         ["compare"] if given.get("--no-timing") else ["compare", "timing"])
