@@ -62,13 +62,21 @@ class Batch:
                    for name in self.swept if name.startswith(prefix + ".")}
         return dataclasses.replace(component, **changes) if changes else component
 
+    def distinct_rows(self, prefixes):
+        """The distinct combinations of the swept fields of the components ``prefixes`` (rows,
+        one column per field) and the row of each case (n_cases,); one empty row when none of
+        their fields is swept."""
+        swept = [name for name in self.swept if name.split(".", 1)[0] in prefixes]
+        if not swept:
+            return np.zeros((1, 0)), np.zeros(self.size, dtype=np.int64)
+        return unique_rows([self.values[name] for name in swept])
+
     def distinct(self, components: dict):
         """Scalar copies of the ``components`` ({prefix: component}), one tuple per distinct
         combination of their swept fields, and the index of each case's tuple (n_cases,)."""
-        swept = [name for name in self.swept if name.split(".", 1)[0] in components]
-        if not swept:
-            return [tuple(components.values())], np.zeros(self.size, dtype=np.int64)
-        rows, index = unique_rows([self.values[name] for name in swept])
+        rows, index = self.distinct_rows(components)
+        if rows.shape[1] == 0:
+            return [tuple(components.values())], index
         first = [int(np.flatnonzero(index == r)[0]) for r in range(len(rows))]
         variants = [tuple(self.component(prefix, c, case) for prefix, c in components.items())
                     for case in first]
@@ -356,10 +364,10 @@ def road_diagnostics(road, duration):
             f"`duration` or an earlier `{road.onset_field}`",)
 
 
-def check_memory(batch, road, keep, samples):
+def check_memory(batch, keep, samples):
     """Refuse a run whose arrays over the time grid (the grid, the distinct roads' samples, the
     kept histories) would exceed ``MEMORY_LIMIT``."""
-    roads = len(batch.distinct({"road": road})[0])
+    roads = len(batch.distinct_rows(("road",))[0])
     parts = {"the time grid": samples, f"{roads} distinct road(s)": 2 * roads * samples,
              f"{len(keep)} kept signal(s) of {batch.size} case(s)": len(keep) * batch.size
              * samples}
@@ -495,7 +503,7 @@ def plan(car, damper, controller, road, *, duration, dt, signals, integrator, in
     combos, _ = unique_rows([np.repeat(car_values[:, j], 2) for j in range(5)]
                             + [coefficients.reshape(-1)])
     check_step(combos, dt, integrator_code, damper)
-    check_memory(batch, road, keep, time.size)
+    check_memory(batch, keep, time.size)
     sos = comfort_filter(comfort_weighting, dt)
     law_parameters = batch.per_case({"car": car, "controller": controller},
                                     lambda c, law: law.parameters(c))
