@@ -180,7 +180,7 @@ def _exact_row(WS, r, l, firm, x, vx, y, vy, z, vz, z1, v1):
     return firm_value if firm else soft
 
 
-@numba.njit(cache=True, fastmath={"contract"})
+@numba.njit(cache=True, fastmath={"contract"}, error_model="numpy")
 def run_block(b, car, law_parameters, control, timing, sensing, damper_parameters, tables,
               table_of_case, levels, time_constant, maps, road_z, road_v, road_of_case,
               initial_state, keep, histories, summary, flags, sos, static_load, dt, lane_case,

@@ -131,7 +131,7 @@ def _metric_lines(metrics):
     for j, (term, reduction) in enumerate(pairs):
         term = _substitute(term, local)
         accumulate.append(f"WS[R_ACC + {j}, l] += {term}" if reduction == "sum"
-                          else f"WS[R_ACC + {j}, l] = max(WS[R_ACC + {j}, l], {term})")
+                          else f"WS[R_ACC + {j}, l] = np.fmax(WS[R_ACC + {j}, l], {term})")
     finish = []
     for o, key in enumerate(metrics):
         final = metric(key)[4]
