@@ -19,22 +19,31 @@ def _plan(damper, law, road, summary=None, signals=("body_acceleration", "dampin
                       summary=summary)
 
 
+SHARED_ROAD = sa.roads.Chirp(end_frequency=8.0, sweep_rate=5.0)
 CASES = {
     "seed law, exact integrator": (sa.dampers.TwoState(c_min=22.0,
                                                        c_max=np.linspace(1500, 3000, N)),
-                                   sa.control.SignSwitching()),
+                                   sa.control.SignSwitching(), SHARED_ROAD),
     "skyhook, lagged continuous damper, period, delay, production sensing": (
         sa.dampers.Continuous(c_min=100.0, c_max=np.linspace(1500, 3000, N),
                               time_constant=0.01),
         sa.control.Skyhook(period=2e-3, delay=3e-3,
-                           sensing=sa.control.Sensing.production(seed=3))),
+                           sensing=sa.control.Sensing.production(seed=3)), SHARED_ROAD),
+    # the first 20 cases on one road, the others each on its own: with blocks of 8 the first
+    # two blocks read their one road directly and the others buffer several; with blocks of 16
+    # cases 16-19 change sides
+    "per-case roads, some blocks on one road, others on several": (
+        sa.dampers.TwoState(c_min=22.0, c_max=np.linspace(1500, 3000, N)),
+        sa.control.Skyhook(gain=2500.0),
+        sa.roads.Chirp(end_frequency=8.0, sweep_rate=5.0,
+                       amplitude=np.r_[np.full(20, 0.03), np.linspace(0.01, 0.05, N - 20)])),
 }
 
 
 @pytest.mark.parametrize("name", CASES)
 def test_block_size_and_threads_change_no_bit(name):
-    damper, law = CASES[name]
-    plan = _plan(damper, law, sa.roads.Chirp(end_frequency=8.0, sweep_rate=5.0))
+    damper, law, road = CASES[name]
+    plan = _plan(damper, law, road)
     reference = fast.run(plan)
     threads = numba.get_num_threads()
     try:

@@ -227,21 +227,33 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
     f1 = (sos[1, 0], sos[1, 1], sos[1, 2], sos[1, 4], sos[1, 5])
     f2 = (sos[2, 0], sos[2, 1], sos[2, 2], sos[2, 4], sos[2, 5])
     f3 = (sos[3, 0], sos[3, 1], sos[3, 2], sos[3, 4], sos[3, 5])
+    lane_road = np.empty(BLOCK, np.intp)
+    for l in range(BLOCK):
+        lane_road[l] = road_of_case[case[l]]
+    one_road = True  # every lane of the block on one road: read once per step, no buffer
+    for l in range(BLOCK):
+        one_road = one_road and lane_road[l] == lane_road[0]
     countdown = 0
     t = CHUNK
     for k in range(n_samples):
-        if t == CHUNK:  # the next CHUNK steps of every lane's road, and one more sample
-            for s in range(CHUNK + 1):
-                ks = min(k + s, n_samples - 1)
-                for l in range(BLOCK):
-                    r = road_of_case[case[l]]
-                    ZB[s, l] = road_z[r, ks]
-                    VB[s, l] = road_v[r, ks]
-            t = 0
+        if one_road:  # this step's road, where the lane loops below read it
+            r, k1 = lane_road[0], min(k + 1, n_samples - 1)
+            z0, v0, z1, v1 = road_z[r, k], road_v[r, k], road_z[r, k1], road_v[r, k1]
+            for l in range(BLOCK):
+                WS[R_Z, l], WS[R_VZ, l], WS[R_Z1, l], WS[R_V1, l] = z0, v0, z1, v1
+        else:
+            if t == CHUNK:  # the next CHUNK steps of every lane's road, and one more sample
+                for s in range(CHUNK + 1):
+                    ks = min(k + s, n_samples - 1)
+                    for l in range(BLOCK):
+                        ZB[s, l] = road_z[lane_road[l], ks]
+                        VB[s, l] = road_v[lane_road[l], ks]
+                t = 0
+            for l in range(BLOCK):
+                WS[R_Z, l], WS[R_VZ, l] = ZB[t, l], VB[t, l]
+                WS[R_Z1, l], WS[R_V1, l] = ZB[t + 1, l], VB[t + 1, l]
+            t += 1
         first = k == 0
-        for l in range(BLOCK):  # this step's road, where the lane loops below read it
-            WS[R_Z, l], WS[R_VZ, l] = ZB[t, l], VB[t, l]
-            WS[R_Z1, l], WS[R_V1, l] = ZB[t + 1, l], VB[t + 1, l]
         control_now = countdown == 0
         if countdown == 0:
             countdown = period_steps
@@ -325,7 +337,6 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                     ring[s, :] = WS[R_HELD]
             else:
                 ring[k % (delay_steps + 1), :] = WS[R_HELD]
-        t += 1
     for l in range(BLOCK):
         i = case[l]
         if not writes[l]:
