@@ -27,9 +27,9 @@ no array view is made inside the lane loops. Per step:
   exact exponential solution within the step, any damper force law, and the road from the
   cubic Hermite interpolant of its samples (the same road model the EXACT maps assume).
 
-The road samples of a block's lanes are copied, ``CHUNK`` steps at a time, into a small
-(CHUNK + 1, BLOCK) buffer that stays in the L1 cache, whether the batch shares one road or
-every case has its own. Nothing is allocated inside the time loop and no Python object is
+A block whose lanes share one road reads that road's two samples once per step; a block on
+several roads copies its lanes' samples, ``CHUNK`` steps at a time, into a small
+(CHUNK + 1, BLOCK) buffer that stays in the L1 cache. Nothing is allocated inside the time loop and no Python object is
 touched.
 """
 
