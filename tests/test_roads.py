@@ -1,3 +1,5 @@
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -65,6 +67,12 @@ def test_a_batch_of_roads_is_not_evaluated_directly():
     chirp = sa.roads.Chirp(amplitude=np.array([0.1, 0.2]))
     with pytest.raises(sa.ParameterError, match="`amplitude` is an array"):
         chirp.displacement([0.0, 1.0])
+    with pytest.raises(sa.ParameterError, match="`amplitude` is an array"):  # found once, kept
+        chirp.velocity(0.5)
+    t = np.linspace(0.0, 10.0, 101)
+    np.testing.assert_allclose(dataclasses.replace(chirp, amplitude=0.2).displacement(t),
+                               2.0 * dataclasses.replace(chirp, amplitude=0.1).displacement(t),
+                               rtol=1e-12, atol=1e-15)
 
 
 def test_a_batch_of_control_periods_is_refused():

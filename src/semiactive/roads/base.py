@@ -8,6 +8,7 @@ cases and evaluates one scalar copy of the road per distinct combination (``data
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -25,14 +26,20 @@ class Road:
     """The field holding the time the road first leaves zero height (a step's or a bump's
     start); None for a road that moves from t = 0."""
 
+    @functools.cached_property
+    def _array_field(self) -> str | None:
+        """The first batch field holding an array (the road is a batch of roads), or None;
+        found once per road, since the per-case solvers evaluate a road at every stage."""
+        return next((f for f in self.batch_fields if np.ndim(getattr(self, f)) > 0), None)
+
     def _scalar(self):
         """This road, refusing to be evaluated while a batch field holds an array."""
-        arrays = [f for f in self.batch_fields if np.ndim(getattr(self, f)) > 0]
-        if arrays:
+        name = self._array_field
+        if name is not None:
             raise ParameterError(
-                f"{type(self).__name__}: `{arrays[0]}` is an array (a batch of roads); "
+                f"{type(self).__name__}: `{name}` is an array (a batch of roads); "
                 "evaluate one road at a time, e.g. dataclasses.replace(road, "
-                f"{arrays[0]}=value), or let simulate() run the batch")
+                f"{name}=value), or let simulate() run the batch")
         return self
 
     def displacement(self, time) -> np.ndarray:
