@@ -29,8 +29,8 @@ no array view is made inside the lane loops. Per step:
 
 A block whose lanes share one road reads that road's two samples once per step; a block on
 several roads copies its lanes' samples, ``CHUNK`` steps at a time, into a small
-(CHUNK + 1, BLOCK) buffer that stays in the L1 cache. Nothing is allocated inside the time loop and no Python object is
-touched.
+(CHUNK + 1, BLOCK) buffer that stays in the L1 cache. Nothing is allocated inside the time
+loop and no Python object is touched.
 """
 
 import math
