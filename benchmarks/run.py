@@ -16,6 +16,7 @@ from common import best_time
 from gamt_sweep import bench as bench_gamt_sweep
 from engine import bench_engine, bench_roads_and_dampers
 from laws import bench_contract, bench_laws
+from profile_file import bench as bench_profile_file
 
 DT = 1e-3
 DURATION = 10.0
@@ -113,7 +114,8 @@ def _cpu_name():
 
 def main():
     results = [bench_engine(), bench_roads_and_dampers(), bench_contract(), bench_laws(),
-               bench_seed_batch(), bench_hydraulic_batch(), bench_gamt_sweep()]
+               bench_seed_batch(), bench_hydraulic_batch(), bench_gamt_sweep(),
+               bench_profile_file()]
     print(f"CPU: {_cpu_name()}")
     for r in results:
         print(r["name"])

@@ -117,7 +117,7 @@ def test_csv_unit_disagreeing_with_the_header_raises():
     ("bad_not_increasing.csv", 8, "distance 1.0 is not greater than 2.5 on line 7"),
     ("bad_blank_line.csv", 6, "blank line"),
     ("bad_gap.csv", 7, "gap of 20.5 m after line 6"),
-    ("bad_header_name.csv", 1, "column 1 is 'station \\[m\\]'"),
+    ("bad_header_name.csv", 1, "no distance column among \\[.time., .height.\\]"),
     ("bad_unit.csv", 1, "unit 'inch'"),
 ])
 def test_bad_csv_names_the_file_and_line(name, line, match):
@@ -275,7 +275,7 @@ def test_paths_that_are_no_profile_file(tmp_path):
 
 @pytest.mark.parametrize("kwargs, match", [
     ({"delimiter": ""}, "`delimiter`='' must be a non-empty string"),
-    ({"delimiter": None}, "`delimiter`=None"),
+    ({"delimiter": 3}, "`delimiter`=3"),
     ({"encoding": "rot13"}, "`encoding`='rot13' is not a text encoding"),
     ({"encoding": "no-such-codec"}, "`encoding`='no-such-codec'"),
     ({"encoding": None}, "`encoding`=None"),
@@ -320,3 +320,103 @@ def test_crg_header_that_would_crash_opencrg_is_refused(tmp_path, key, value, ma
     with pytest.raises(ParameterError, match=rf"road.crg is not a valid OpenCRG file: in "
                                              rf"\$ROAD_CRG, .*{match}"):
         Measured.from_crg(path, speed=5.0)
+
+
+# ------------------------------------------------ profiles as instruments and spreadsheets write them
+
+PROFILE_X = 0.5 * np.arange(12)
+PROFILE_MM = np.round(5.0 * np.sin(2 * np.pi * PROFILE_X / 4.0), 6)  # as written
+
+
+def profile_text(header, delimiter, line_end="\n", extra=None):
+    """A profile file: ``header`` (or None), rows of distance [m] and height [mm] joined by
+    ``delimiter``, with an ``extra`` column before them when given."""
+    rows = [delimiter.join(([extra.format(i)] if extra else []) + [f"{x:g}", f"{h:.6f}"])
+            for i, (x, h) in enumerate(zip(PROFILE_X, PROFILE_MM))]
+    return line_end.join(([header] if header else []) + rows) + line_end
+
+
+@pytest.mark.parametrize("header, delimiter", [
+    ("distance_m,height_mm", ","),
+    ("Distance (m), Elevation (mm)", ","),
+    ("distance [m];height [mm]", ";"),
+    ("Station [m]\tZ [mm]", "\t"),
+    ('"Distance (m)","Height (mm)"', ","),
+    ("chainage_m   profile_mm", "   "),
+])
+def test_the_usual_header_forms_and_delimiters_are_read(tmp_path, header, delimiter):
+    path = write(tmp_path, "p.csv", profile_text(header, delimiter).encode())
+    road = Measured.from_csv(path, speed=10.0)
+    np.testing.assert_allclose(road.distance, PROFILE_X)
+    np.testing.assert_allclose(road.height, 1e-3 * PROFILE_MM, rtol=1e-12, atol=1e-12)
+
+
+def test_byte_order_mark_and_windows_line_ends(tmp_path):
+    text = profile_text("Distance (m);Elevation (mm)", ";", line_end="\r\n")
+    path = write(tmp_path, "excel.csv", b"\xef\xbb\xbf" + text.encode())
+    road = Measured.from_csv(path, speed=10.0)
+    np.testing.assert_allclose(road.height, 1e-3 * PROFILE_MM, rtol=1e-12, atol=1e-12)
+
+
+def test_columns_picked_by_name_or_position(tmp_path):
+    named = write(tmp_path, "named.csv", profile_text(
+        "time [s], x [m], z [mm]", ",", extra="{}").encode())   # the columns found by name
+    positions = write(tmp_path, "positions.csv", profile_text(None, "\t", extra="{}").encode())
+    chosen = write(tmp_path, "chosen.csv", profile_text(
+        "t [s], Laser 1 [m], Laser 2 [mm]", ",", extra="{}").encode())
+    for road in (Measured.from_csv(named, speed=10.0),
+                 Measured.from_csv(positions, speed=10.0, distance_column=1, height_column=2,
+                                   distance_unit="m", height_unit="mm"),
+                 Measured.from_csv(chosen, speed=10.0, distance_column="laser 1",
+                                   height_column="Laser 2")):
+        np.testing.assert_allclose(road.distance, PROFILE_X)
+        np.testing.assert_allclose(road.height, 1e-3 * PROFILE_MM, rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("text, options, match", [
+    ("t [s], Laser 1 [m], Laser 2 [mm]", {}, r"no distance column among \['t', 'Laser 1'"),
+    ("t [s], Laser 1 [m], Laser 2 [mm]", {"distance_column": "laser1"},
+     r"`distance_column`='laser1' is not a column of .*did you mean 'Laser 1'"),
+    ("t [s], Laser 1 [m], Laser 2 [mm]", {"distance_column": 3}, "from 0 to 2"),
+    ("t [s], Laser 1 [m], Laser 2 [mm]", {"distance_column": 1, "height_column": "laser 1"},
+     "both column 1"),
+    (None, {"distance_unit": "m", "height_unit": "mm"}, r"3 columns and no header: pass "
+                                                        "`distance_column`"),
+])
+def test_ambiguous_or_wrong_columns_are_refused(tmp_path, text, options, match):
+    path = write(tmp_path, "three.csv", profile_text(text, ",", extra="{}").encode())
+    with pytest.raises(ParameterError, match=match):
+        Measured.from_csv(path, speed=10.0, **options)
+
+
+def test_every_bad_line_is_named(tmp_path):
+    lines = profile_text("distance [m], height [mm]", ",").splitlines()
+    lines[3] = "1.0, 4.2x"       # file line 4
+    lines[6] = "2.5, nan"        # 7
+    lines[9] = "4.0, , 2"        # 10
+    path = write(tmp_path, "three_bad.csv", "\n".join(lines).encode())
+    with pytest.raises(ParameterError, match=r"three_bad.csv, line 4: height '4.2x' is not a "
+                                             r"number.*; line 7: height is 'nan'.*; line 10: 3 "
+                                             "columns"):
+        Measured.from_csv(path, speed=10.0)
+    many = ["distance [m], height [mm]"] + [f"{i}, x" for i in range(40)]
+    path = write(tmp_path, "many_bad.csv", "\n".join(many).encode())
+    with pytest.raises(ParameterError, match=r"many_bad.csv, line 2: .*; line 11: .*; and 30 "
+                                             r"more bad lines: 12, 13, .*, 31, \.\.\.$"):
+        Measured.from_csv(path, speed=10.0)
+
+
+def test_the_fast_reader_and_the_line_by_line_reader_agree(tmp_path):
+    """A clean numeric file goes through pandas' reader; one with a text column (not read)
+    through the line-by-line pass, and one with indented lines through the comment-aware line
+    split: the same numbers, to the bit."""
+    clean = write(tmp_path, "clean.csv", profile_text("distance [m], height [mm]", ",").encode())
+    text_column = write(tmp_path, "noted.csv", profile_text(
+        "note, distance [m], height [mm]", ",", extra="pass {}").encode())
+    indented = write(tmp_path, "indented.csv", profile_text(
+        "# logged by hand\ndistance [m], height [mm]", ",", line_end="\n  ").encode())
+    fast = Measured.from_csv(clean, speed=10.0)
+    for other in (text_column, indented):
+        slow = Measured.from_csv(other, speed=10.0)
+        assert np.array_equal(fast.distance, slow.distance)
+        assert np.array_equal(fast.height, slow.height)

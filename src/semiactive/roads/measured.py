@@ -20,9 +20,8 @@ from scipy.interpolate import CubicSpline
 from .._validation import check_number
 from ..exceptions import ParameterError
 from .base import Road
+from .profile_csv import read_profile_columns
 
-LENGTH_UNITS = {"mm": 1e-3, "cm": 1e-2, "m": 1.0, "km": 1e3}
-"""Length units accepted in profile files, with their factor to metres [m/unit]."""
 LARGEST_MAGNITUDE = math.sqrt(np.finfo(float).max)
 """Largest road height [m] and tyre vertical velocity [m/s] a road may reach, 1.3e154: beyond
 it their squares (in every RMS and PSD) overflow float64."""
@@ -240,15 +239,21 @@ class Measured(Road):
 
     @classmethod
     def from_csv(cls, path, speed, distance_unit=None, height_unit=None, max_gap_ratio=10.0,
-                 delimiter=",", encoding="utf-8-sig"):
-        """Read a two-column profile ``distance, height`` from a text file.
+                 delimiter=None, encoding="utf-8-sig", distance_column=None, height_column=None):
+        """Read a profile (distance and height columns) from a delimited text file, as
+        instruments and spreadsheets write it (see ``semiactive.roads.profile_csv``).
 
-        The header line, if any, names the columns with their units: ``distance [m], height
-        [mm]``; mm, cm, m and km are accepted. Lines starting with ``#`` are comments. Every
-        bad line (wrong column count, empty or non-numeric field, NaN, distance not
-        increasing, a gap wider than ``max_gap_ratio`` median spacings, a blank line before
-        the data ends, a byte that is not text in ``encoding``) raises ParameterError naming
-        the file and the line; so does a file that is missing, a directory or unreadable.
+        The header line, if any, names the columns with their units in any of the usual forms:
+        ``distance [m], height [mm]``, ``Distance (m); Elevation (mm)``, ``distance_m	height_m``
+        (mm, cm, m and km); the columns are found by name (distance, station, chainage or x;
+        height, elevation, z or profile; any case) or picked by ``distance_column`` and
+        ``height_column``, and other columns are ignored. The delimiter (tab, ``;``, ``,`` or
+        spaces) is detected unless given. Lines starting with ``#`` are comments; CR LF and CR
+        line ends and a UTF-8 byte-order mark are read as such. Every bad line (wrong column
+        count, empty or non-numeric field, NaN, distance not increasing, a gap wider than
+        ``max_gap_ratio`` median spacings, a blank line before the data ends, a byte that is
+        not text in ``encoding``) is named in the ParameterError, with the file; so is a file
+        that is missing, a directory or unreadable.
 
         path : str or PathLike - the file [-]
         speed : float - travel speed [m/s]
@@ -257,9 +262,12 @@ class Measured(Road):
         height_unit : str or None - unit of the height column, as ``distance_unit`` [-]
         max_gap_ratio : float or None - largest step allowed, in median steps; None accepts
             any gap [-]
-        delimiter : str - column separator [-]
+        delimiter : str or None - column separator; None detects it [-]
         encoding : str - text encoding of the file; the default reads UTF-8, with or without
             a byte-order mark [-]
+        distance_column, height_column : int, str or None - the column by position (0-based)
+            or by header name; None finds it by name, or takes the first and second columns
+            of a file of two [-]
         """
         owner = "Measured.from_csv"
         speed = check_number(owner, "speed", speed, "positive", kind="speed")
@@ -268,18 +276,11 @@ class Measured(Road):
             if np.ndim(max_gap_ratio):
                 raise ParameterError(f"{owner}: `max_gap_ratio` must be one number, not an "
                                      "array: e.g. 10.0, or None to accept any gap")
-        if not isinstance(delimiter, str) or not delimiter:
-            raise ParameterError(f"{owner}: `delimiter`={delimiter!r} must be a non-empty "
-                                 "string, e.g. ',' or ';'")
+        encoding = _check_encoding(owner, encoding)
         where, data = _read_file(owner, path)
-        lines = _decode(where, data, _check_encoding(owner, encoding)).split("\n")
-        header, numbers, line_numbers = _parse_profile_lines(where, lines, delimiter)
-        distance = _in_metres(where, "distance", [row[0] for row in numbers], line_numbers,
-                              _column_unit(where, header, 0, distance_unit))
-        height = _in_metres(where, "height", [row[1] for row in numbers], line_numbers,
-                            _column_unit(where, header, 1, height_unit))
-        if max_gap_ratio is not None:
-            _check_gaps(where, distance, line_numbers, max_gap_ratio)
+        distance, height = read_profile_columns(
+            where, _decode(where, data, encoding), delimiter, distance_unit, height_unit,
+            distance_column, height_column, max_gap_ratio)
         return _from_file(cls, where, distance, height, speed)
 
     @classmethod
@@ -410,20 +411,6 @@ def _normal_newlines(text: str) -> str:
     return text.replace("\r\n", "\n").replace("\r", "\n")
 
 
-def _in_metres(where: str, name: str, values: list[float], line_numbers: list[int],
-               unit: str) -> np.ndarray:
-    """One column converted from ``unit`` to metres [m]; ParameterError at the first line whose
-    value overflows float64 once converted."""
-    with np.errstate(over="ignore"):
-        metres = np.array(values) * LENGTH_UNITS[unit]
-    bad = np.flatnonzero(~np.isfinite(metres))
-    if bad.size:
-        i = int(bad[0])
-        raise ParameterError(f"{where}, line {line_numbers[i]}: {name} {values[i]!r} {unit} "
-                             "overflows float64 in m: check the column's unit")
-    return metres
-
-
 def _from_file(cls, where: str, distance, height, speed):
     """``cls(distance, height, speed)`` for samples read from the file ``where``, naming the
     file in its ParameterError."""
@@ -449,110 +436,3 @@ def _crg_reference_line_error(road: dict) -> str | None:
         return (f"reference_line_end_u = {end!r} must be greater than reference_line_start_u "
                 f"= {start!r}")
     return None
-
-
-def _parse_profile_lines(where: str, lines: list[str], delimiter: str):
-    """Split a profile file into its header ((line number, fields) or None), the numeric rows
-    and their 1-based line numbers; raises ParameterError naming the first bad line."""
-    last = max((i for i, line in enumerate(lines) if line.strip()), default=-1)
-    header, numbers, line_numbers = None, [], []
-    for index, line in enumerate(lines[:last + 1]):
-        number = index + 1
-        text = line.strip()
-        if text.startswith("#"):
-            continue
-        if not text:
-            raise ParameterError(f"{where}, line {number}: blank line inside the data: delete "
-                                 "it (or comment it with #)")
-        fields = [field.strip() for field in text.split(delimiter)]
-        if len(fields) != 2:
-            raise ParameterError(
-                f"{where}, line {number}: {len(fields)} columns in {text!r}: every line needs "
-                f"exactly 2, distance and height, separated by {delimiter!r}")
-        if header is None and not numbers and not _is_number(fields[0]):
-            header = (number, fields)
-            continue
-        row = []
-        for name, field in zip(("distance", "height"), fields):
-            if not field:
-                raise ParameterError(f"{where}, line {number}: the {name} field is empty: fill "
-                                     "it in or delete the line")
-            if not _is_number(field):
-                raise ParameterError(f"{where}, line {number}: {name} {field!r} is not a "
-                                     "number: correct it or delete the line")
-            value = float(field)
-            if not math.isfinite(value):
-                raise ParameterError(f"{where}, line {number}: {name} is {field!r}: values must "
-                                     "be finite; repair or delete the line")
-            row.append(value)
-        if numbers and row[0] <= numbers[-1][0]:
-            raise ParameterError(
-                f"{where}, line {number}: distance {fields[0]} is not greater than "
-                f"{numbers[-1][0]!r} on line {line_numbers[-1]}: distance must increase "
-                "strictly; sort the file and remove duplicate rows")
-        numbers.append(row)
-        line_numbers.append(number)
-    if len(numbers) < 4:
-        raise ParameterError(
-            f"{where}: {len(numbers)} data line{'' if len(numbers) == 1 else 's'}; a profile "
-            f"needs at least 4 lines 'distance{delimiter} height': add samples, or check that "
-            "this is the profile file")
-    return header, numbers, line_numbers
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
-def _column_unit(where: str, header, column: int, argument) -> str:
-    """Unit of one column from the header (``name [unit]``) and/or the argument, checked."""
-    name = ("distance", "height")[column]
-    argument_name = f"{name}_unit"
-    header_unit = None
-    if header is not None:
-        line, fields = header
-        label = fields[column]
-        found_name, _, rest = label.partition("[")
-        if found_name.strip().lower() != name:
-            raise ParameterError(
-                f"{where}, line {line} (header): column {column + 1} is {label!r}, expected "
-                f"'{name} [unit]': the columns are distance then height; rename or reorder")
-        if rest:
-            header_unit = rest.rstrip("]").strip()
-            _known_unit(f"{where}, line {line} (header), column {name!r}", header_unit)
-    if argument is not None:
-        _known_unit(f"Measured.from_csv: `{argument_name}`", argument)
-        if header_unit is not None and header_unit != argument:
-            raise ParameterError(
-                f"{where}: the header gives {name} in {header_unit!r} but `{argument_name}`="
-                f"{argument!r}: they disagree; drop the argument or correct the header")
-        return argument
-    if header_unit is None:
-        raise ParameterError(
-            f"{where}: no unit for the {name} column: write the header as 'distance [m], "
-            f"height [mm]' or pass {argument_name}= one of {list(LENGTH_UNITS)}")
-    return header_unit
-
-
-def _known_unit(where: str, unit) -> None:
-    if not isinstance(unit, str) or unit not in LENGTH_UNITS:
-        raise ParameterError(f"{where}: unit {unit!r} is not one of {list(LENGTH_UNITS)}: use "
-                             "one of those")
-
-
-def _check_gaps(where: str, distance: np.ndarray, line_numbers: list[int],
-                max_gap_ratio: float) -> None:
-    """Raise ParameterError at the first step wider than ``max_gap_ratio`` median steps."""
-    steps = np.diff(distance)
-    limit = max_gap_ratio * np.median(steps)
-    wide = np.flatnonzero(steps > limit)
-    if wide.size:
-        i = int(wide[0])
-        raise ParameterError(
-            f"{where}, line {line_numbers[i + 1]}: a gap of {steps[i]:.6g} m after line "
-            f"{line_numbers[i]}, more than `max_gap_ratio`={max_gap_ratio:g} median steps "
-            f"({np.median(steps):.6g} m): fill the gap, split the file, or raise max_gap_ratio")
