@@ -11,6 +11,13 @@ settings.register_profile("semiactive", derandomize=True, database=None, deadlin
 settings.load_profile("semiactive")
 
 
+def pytest_addoption(parser):
+    parser.addoption("--update-reference", action="store_true",
+                     help="write the seed study's fresh metrics.json over its regression "
+                          "reference, tests/data/paper_metrics.json (after a deliberate change "
+                          "of a result; review the diff)")
+
+
 @pytest.fixture
 def car():
     return sa.parameter_set("goszczak2020")

@@ -1,6 +1,7 @@
 """The README's commands and the seed study's command line."""
 
 import json
+import math
 import pathlib
 import subprocess
 import sys
@@ -9,6 +10,17 @@ import numpy as np
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
+REFERENCE = ROOT / "tests" / "data" / "paper_metrics.json"
+"""The seed study's metrics.json as `semiactive paper --profile` of the ``paper`` fixture
+wrote it: the regression reference."""
+RELATIVE_TOLERANCE = 1e-6
+"""Largest relative change of a result against the reference; the runs are deterministic, so
+what differs between machines is rounding in the last bits (numpy's vector sin and exp differ
+between AVX2 and AVX-512)."""
+ABSOLUTE_TOLERANCE = 1e-12
+"""Change allowed on a result that is zero in the reference."""
+TIMINGS = {"elapsed_seconds", "compute_seconds", "table_seconds", "case_steps_per_second"}
+"""Keys of metrics.json that time the run, not results."""
 
 
 def test_readme_shows_the_two_setup_commands_and_ci_runs_the_test_one():
@@ -51,7 +63,70 @@ def test_paper_writes_figures_metrics_and_report(paper):
     assert len(metrics["bands"]) == 1 + 8
     html = (out / "report.html").read_text()
     assert "Verdict on the seed" in html and "<table>" in html
-    assert any(f"holds for the whole record: {answer}" in stdout for answer in (True, False))
+    # in our model the seed's law raises the peak body acceleration of the whole chirp (its
+    # low-frequency bands; the claim holds only in the bands above the body resonance: README)
+    claim = metrics["claim"]
+    assert claim["holds_for_whole_record"] is False
+    assert claim["whole_record_change_percent"] > 0.0
+    assert (f"holds for the whole record: False ({claim['whole_record_change_percent']:+.1f} %)"
+            in stdout)
+
+
+def _changes(fresh, reference, where="metrics"):
+    """Where ``fresh`` differs from ``reference`` (JSON trees): a key added or missing, a list
+    of another length, a string or flag changed, a number beyond the tolerances; timings are
+    skipped, absolute paths compared by file name."""
+    if isinstance(reference, dict):
+        if not isinstance(fresh, dict):
+            return [f"{where}: {fresh!r}, reference a table"]
+        if set(fresh) != set(reference):
+            return [f"{where}: keys {sorted(set(fresh) ^ set(reference))}"]
+        return [change for key in reference if key not in TIMINGS
+                for change in _changes(fresh[key], reference[key], f"{where}.{key}")]
+    if isinstance(reference, list):
+        if not isinstance(fresh, list) or len(fresh) != len(reference):
+            return [f"{where}: {len(fresh) if isinstance(fresh, list) else fresh!r} items, "
+                    f"reference {len(reference)}"]
+        return [change for i, (a, b) in enumerate(zip(fresh, reference))
+                for change in _changes(a, b, f"{where}[{i}]")]
+    if isinstance(reference, str) and reference.startswith("/"):
+        fresh, reference = pathlib.PurePath(fresh).name, pathlib.PurePath(reference).name
+    numbers = (int, float)
+    if (isinstance(reference, numbers) and not isinstance(reference, bool)
+            and isinstance(fresh, numbers) and not isinstance(fresh, bool)):
+        if math.isclose(fresh, reference, rel_tol=RELATIVE_TOLERANCE,
+                        abs_tol=ABSOLUTE_TOLERANCE) or (math.isnan(fresh) and math.isnan(reference)):
+            return []
+    elif fresh == reference:
+        return []
+    return [f"{where}: {fresh!r}, reference {reference!r}"]
+
+
+def test_the_seed_study_reproduces_its_reference(paper, request):
+    """Every result of the seed study (metrics.json) against tests/data/paper_metrics.json,
+    within RELATIVE_TOLERANCE: a change of any result is seen here. After a deliberate change,
+    run `pytest tests/test_cli.py --update-reference` and review the diff of the reference."""
+    out, _ = paper
+    fresh = json.loads((out / "metrics.json").read_text())
+    if request.config.getoption("--update-reference"):
+        REFERENCE.write_text(json.dumps(fresh, indent=1) + "\n")
+    changes = _changes(fresh, json.loads(REFERENCE.read_text()))
+    assert not changes, (f"{len(changes)} results changed against {REFERENCE.name}:\n"
+                         + "\n".join(changes[:40]))
+
+
+def test_the_reference_comparison_sees_a_change():
+    reference = {"a": [1.0, 2.0, {"b": 0.0, "elapsed_seconds": 3.0}], "path": "/x/f.png",
+                 "verdict": "holds"}
+    same = {"a": [1.0 + 1e-9, 2.0, {"b": 1e-13, "elapsed_seconds": 9.0}], "path": "/y/f.png",
+            "verdict": "holds"}
+    assert _changes(same, reference) == []
+    assert _changes({**same, "verdict": "fails"}, reference) == [
+        "metrics.verdict: 'fails', reference 'holds'"]
+    assert _changes({**same, "a": [1.0 + 1e-5, 2.0, {"b": 0.0, "elapsed_seconds": 0.0}]},
+                    reference) == ["metrics.a[0]: 1.00001, reference 1.0"]
+    assert _changes({**same, "new": 1}, reference) == ["metrics: keys ['new']"]
+    assert _changes({**same, "a": [1.0]}, reference) == ["metrics.a: 1 items, reference 3"]
 
 
 def test_paper_lists_what_it_wrote_and_counts_only_those_figures(paper):

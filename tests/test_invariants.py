@@ -7,8 +7,23 @@ import semiactive as sa
 from semiactive.vehicle import STANDARD_GRAVITY
 
 
-def _trapezoid(values, time):
-    return np.sum(0.5 * (values[1:] + values[:-1]) * np.diff(time))
+def _cumulative(values, time):
+    """Cumulative trapezoid integral of ``values`` over ``time``, starting at 0."""
+    return np.concatenate([[0.0], np.cumsum(0.5 * (values[1:] + values[:-1]) * np.diff(time))])
+
+
+def _energy_terms(car, result):
+    """(stored energy, road work, tyre dissipation) of case 0 over time [J], from the states
+    and the road alone (no damper signal): the damper's dissipation is road work - tyre
+    dissipation - (stored - stored at 0)."""
+    t = result.time
+    x, vx, y, vy = (result[n][0] for n in ("body_displacement", "body_velocity",
+                                           "wheel_displacement", "wheel_velocity"))
+    z, vz = result["road_displacement"][0], result["road_velocity"][0]
+    stored = (0.5 * car.sprung_mass * vx**2 + 0.5 * car.unsprung_mass * vy**2
+              + 0.5 * car.spring_stiffness * (x - y)**2 + 0.5 * car.tyre_stiffness * (z - y)**2)
+    return (stored, _cumulative(result["tyre_force"][0] * vz, t),
+            _cumulative(car.tyre_damping * (vz - vy)**2, t))
 
 
 def test_released_from_the_unloaded_position_both_masses_fall_at_g(car):
@@ -36,18 +51,26 @@ def test_energy_balance(car, damper, controller):
     """Work done by the road = energy stored + dissipated in the damper and the tyre, with the
     damper's dissipation taken from the recorded damper force."""
     result = sa.simulate(car, damper, controller, sa.roads.Chirp(), dt=1e-4)
-    t = result.time
-    x, vx, y, vy = (result[n][0] for n in ("body_displacement", "body_velocity",
-                                           "wheel_displacement", "wheel_velocity"))
-    z, vz = result["road_displacement"][0], result["road_velocity"][0]
-    stored = (0.5 * car.sprung_mass * vx**2 + 0.5 * car.unsprung_mass * vy**2
-              + 0.5 * car.spring_stiffness * (x - y)**2 + 0.5 * car.tyre_stiffness * (z - y)**2)
-    road_work = _trapezoid(result["tyre_force"][0] * vz, t)
-    damper_loss = -_trapezoid(result["damper_force"][0] * result["suspension_velocity"][0], t)
-    tyre_loss = _trapezoid(car.tyre_damping * (vz - vy)**2, t)
-    balance = road_work - damper_loss - tyre_loss - (stored[-1] - stored[0])
-    assert abs(balance) < 2e-3 * _trapezoid(np.abs(result["tyre_force"][0] * vz), t)
-    assert damper_loss > 0.1 * road_work
+    stored, road_work, tyre_loss = _energy_terms(car, result)
+    damper_loss = -_cumulative(result["damper_force"][0] * result["suspension_velocity"][0],
+                               result.time)[-1]
+    balance = road_work[-1] - damper_loss - tyre_loss[-1] - (stored[-1] - stored[0])
+    road_power = np.abs(result["tyre_force"][0] * result["road_velocity"][0])
+    assert abs(balance) < 2e-3 * _cumulative(road_power, result.time)[-1]
+    assert damper_loss > 0.1 * road_work[-1]
+
+
+WINDOW = 0.005
+"""Window over which the damper's dissipation is checked to grow [s]."""
+
+
+def _window_dissipation(car, result):
+    """Energy the damper took out in each ``WINDOW`` of the run [J], from the balance of the
+    states and the road (``_energy_terms``), not from the damper's force."""
+    stored, road_work, tyre_loss = _energy_terms(car, result)
+    dissipated = road_work - tyre_loss - (stored - stored[0])
+    step = round(WINDOW / (result.time[1] - result.time[0]))
+    return dissipated[step::step] - dissipated[:-step:step]
 
 
 @pytest.mark.parametrize("damper", [sa.dampers.TwoState(22.0, 2200.0),
@@ -56,13 +79,21 @@ def test_energy_balance(car, damper, controller):
                          ids=["ideal", "lagged", "hydraulic beyond its table"])
 @pytest.mark.filterwarnings("ignore::semiactive.exceptions.SemiactiveWarning")  # the overrun
 def test_semi_active_damper_never_injects_energy(car, damper):
-    result = sa.simulate(car, damper, sa.control.SignSwitching(), sa.roads.Chirp(),
-                         signals=["damper_force", "suspension_velocity", "damping_coefficient"])
-    power = result["damper_force"][0] * result["suspension_velocity"][0]
-    assert np.all(power <= 0.0)
+    """The energy the damper takes out, inferred from the energy balance of the run, grows in
+    every 5 ms window (to the integration error of the balance, 1e-4 of a mean window's); an
+    active actuator under the same check is caught injecting energy."""
+    result = sa.simulate(car, damper, sa.control.SignSwitching(), sa.roads.Chirp(), dt=1e-4,
+                         signals=["body_displacement", "body_velocity", "wheel_displacement",
+                                  "wheel_velocity", "road_displacement", "road_velocity",
+                                  "tyre_force", "damping_coefficient"])
+    windows = _window_dissipation(car, result)
+    assert windows.min() > -1e-4 * windows.mean()
     c_min, c_max = damper.coefficient_range()
     assert np.all(result["damping_coefficient"][0] >= c_min - 1e-9)
     assert np.all(result["damping_coefficient"][0] <= c_max + 1e-9)
+    active = sa.simulate(car, sa.dampers.Active(max_force=2000.0), sa.control.ActiveLQR(),
+                         sa.roads.Chirp(), dt=1e-4)
+    assert _window_dissipation(car, active).min() < -1e-2 * windows.mean()
 
 
 def test_two_state_held_firm_equals_the_linear_damper(car):

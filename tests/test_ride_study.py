@@ -287,7 +287,18 @@ def test_build_writes_figures_and_returns_parts_with_the_numbers(tmp_path):
     change = metrics["iso_road"]["change_percent"]["a_w"]
     assert f"{-max(change):.1f}-{-min(change):.1f} %" in text
     assert "reference [5], which is not available" in text
-    assert "GAMT 0.1-0.25" in text and "GAMT 0.4-0.6" in text
+    claims = metrics["gamt_sweep"]["seed_ranges"]
+    for name, claimed, key in (("rise", ride.SEED_CONSISTENT_RISE, "rise_together"),
+                               ("fall", ride.SEED_CONSISTENT_FALL, "fall_together")):
+        claim = claims[name]
+        covered = [ride.covered_share(r[key], claimed) for r in metrics["gamt_sweep"]["findings"]]
+        assert claim["claimed"] == list(claimed) and claim["covered"] == covered
+        expected = ("confirmed" if min(covered) >= 1.0 - 1e-9 else
+                    "partly confirmed" if max(covered) > 0.0 else "not confirmed")
+        assert claim["verdict"] == expected
+        word = expected if expected == "confirmed" else expected.upper()
+        assert (f"GAMT {claimed[0]:g}-{claimed[1]:g} is {word}:" in text
+                and f"covering {100 * min(covered):.0f}" in text), name
     assert str(path) in text and metrics["measured_profile"]["path"] == str(path)
     assert "No measured profile was given" not in text
     found = metrics["frequency_response"]

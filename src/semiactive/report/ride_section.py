@@ -225,32 +225,28 @@ def _frequency_findings(responses, settings):
     return out
 
 
-def _claim_text(noun, verb, claimed, findings, key, covered_key, spacing):
-    """Verdict sentence on one of the seed's Fig. 2 ranges, and whether it holds."""
-    covered = [r[covered_key] for r in findings]
-    word = ("confirmed" if min(covered) >= 1.0 - 1e-9 else
-            "partly confirmed" if max(covered) > 0.0 else "not confirmed")
+def _claim_text(noun, verb, claim, findings, spacing):
+    """Verdict sentence on one of the seed's Fig. 2 ranges (a ``ride.seed_range_verdicts``
+    entry)."""
+    claimed, covered, word = claim["claimed"], claim["covered"], claim["verdict"]
     speeds = ", ".join(f"{r['speed_kmh']:.0f}" for r in findings)
-    text = (f"The seed's consistent {noun} of WP1 and WP2 for GAMT {claimed[0]:g}-{claimed[1]:g}"
+    return (f"The seed's consistent {noun} of WP1 and WP2 for GAMT {claimed[0]:g}-{claimed[1]:g}"
             f" is {word.upper() if word != 'confirmed' else word}: they {verb} together for "
-            f"GAMT {'; '.join(_ranges(r[key]) for r in findings)} at {speeds} km/h, covering "
-            f"{100 * min(covered):.0f}" + (f"-{100 * max(covered):.0f}" if max(covered)
-                                           - min(covered) > 0.005 else "")
+            f"GAMT {'; '.join(_ranges(r) for r in claim['together'])} at {speeds} km/h, "
+            f"covering {100 * min(covered):.0f}" + (f"-{100 * max(covered):.0f}" if max(covered)
+                                                    - min(covered) > 0.005 else "")
             + f" % of the claimed range (range ends are grid points, spacing {spacing:.3f}).")
-    return text, word == "confirmed"
 
 
-def _sweep_parts(sweep, findings, settings, car, gamt_c_max, rel, band):
+def _sweep_parts(sweep, findings, claims, settings, car, gamt_c_max, rel, band):
     f_body = undamped_natural_frequencies(car.sprung_mass, car.unsprung_mass,
                                           car.spring_stiffness, car.tyre_stiffness)[0] / (2
                                                                                           * np.pi)
     spacing = float(settings.gamt[1] - settings.gamt[0])
-    rise_text, rise_holds = _claim_text("growth", "rise", ride.SEED_CONSISTENT_RISE, findings,
-                                        "rise_together", "seed_rise_range_covered", spacing)
+    rise_text = _claim_text("growth", "rise", claims["rise"], findings, spacing)
     rise_text += (" Beyond it comfort falls while road holding still improves: the two "
                   f"conflict for GAMT {', '.join(_ranges(r['conflict']) for r in findings)}.")
-    fall_text, fall_holds = _claim_text("fall", "fall", ride.SEED_CONSISTENT_FALL, findings,
-                                        "fall_together", "seed_fall_range_covered", spacing)
+    fall_text = _claim_text("fall", "fall", claims["fall"], findings, spacing)
     table_rows = [[f"{r['speed_kmh']:.0f}", f"{r['gamt_best_comfort']:.3f}",
                    f"{r['gamt_best_road_holding']:.3f}",
                    f"{r['gamt_best_unweighted_acceleration']:.3f}",
@@ -279,8 +275,8 @@ def _sweep_parts(sweep, findings, settings, car, gamt_c_max, rel, band):
             f"{sweep.a_w.size} cases in one batch ({sweep.elapsed:.1f} s). Indices are pooled "
             "over the seeds (RMS of the joined rides); the same seeds at every GAMT and speed "
             "make the curves smooth."),
-        html.verdict(rise_text, holds=rise_holds),
-        html.verdict(fall_text, holds=fall_holds),
+        html.verdict(rise_text, holds=claims["rise"]["verdict"] == "confirmed"),
+        html.verdict(fall_text, holds=claims["fall"]["verdict"] == "confirmed"),
         html.figure(rel["fig2"], "WP1 (comfort) and WP2 (road holding) of the passive Table 1 "
                     "car against GAMT, and the ranges where they rise together, fall together "
                     "or conflict, with the seed's claimed ranges (hatched)."),
@@ -498,6 +494,7 @@ def build(out_dir: pathlib.Path, settings: RideSettings | None = None) -> tuple[
     gamt_c_max = ride.gamt_of_passive(car, settings.c_max)
     sweep = ride.run_gamt_sweep(settings, car)
     findings = ride.sweep_findings(sweep)
+    claims = ride.seed_range_verdicts(findings)
     comparison = ride.run_iso_comparison(settings, car)
     tradeoff = ride.tradeoff(sweep, comparison)
     frequency_start = time.perf_counter()
@@ -518,7 +515,7 @@ def build(out_dir: pathlib.Path, settings: RideSettings | None = None) -> tuple[
     rel = {key: pathlib.Path(path).name for key, path in paths.items()}
     elapsed = time.perf_counter() - start
     band = ride.band_sensitivity(settings, car)
-    parts = (_sweep_parts(sweep, findings, settings, car, gamt_c_max, rel, band)
+    parts = (_sweep_parts(sweep, findings, claims, settings, car, gamt_c_max, rel, band)
              + _tradeoff_parts(tradeoff, rel)
              + _comparison_parts(comparison, settings, rel)
              + _frequency_parts(found, responses, settings, rel, car)
@@ -548,7 +545,8 @@ def build(out_dir: pathlib.Path, settings: RideSettings | None = None) -> tuple[
                        "travel_rms": sweep.pooled("travel_rms"),
                        "elapsed_seconds": sweep.elapsed,
                        "case_steps_per_second": sweep.case_steps / sweep.elapsed,
-                       "findings": findings},
+                       "findings": findings,
+                       "seed_ranges": claims},
         "band_sensitivity": band,
         "tradeoff": tradeoff,
         "iso_road": {"speeds": comparison.speeds, "passive": comparison.passive,

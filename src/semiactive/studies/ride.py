@@ -313,6 +313,22 @@ def covered_share(ranges, target) -> float:
     return covered / (high - low)
 
 
+def seed_range_verdicts(findings: list[dict]) -> dict:
+    """The seed's two Fig. 2 ranges against the sweep, from ``sweep_findings``: for "rise"
+    (WP1 and WP2 grow together, GAMT 0.1-0.25) and "fall" (0.4-0.6), the claimed range [-],
+    the share of it covered at each speed [-] and the verdict: "confirmed" where the range is
+    covered at every speed, "partly confirmed" where some of it is at some speed, "not
+    confirmed" otherwise."""
+    out = {}
+    for name, claimed in (("rise", SEED_CONSISTENT_RISE), ("fall", SEED_CONSISTENT_FALL)):
+        covered = [r[f"seed_{name}_range_covered"] for r in findings]
+        verdict = ("confirmed" if min(covered) >= 1.0 - 1e-9 else
+                   "partly confirmed" if max(covered) > 0.0 else "not confirmed")
+        out[name] = {"claimed": list(claimed), "covered": covered, "verdict": verdict,
+                     "together": [r[f"{name}_together"] for r in findings]}
+    return out
+
+
 def sweep_findings(sweep: GamtSweep, definition=indicators.wp_from_indices) -> list[dict]:
     """Per speed: optimum GAMT for WP1 and WP2, consistency ranges, and how much of the seed's
     claimed ranges they cover; "*_unweighted": the ranges with the unweighted RMS body
