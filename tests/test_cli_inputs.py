@@ -22,47 +22,6 @@ from semiactive._output import MANIFEST
 # --------------------------------------------------------------------------- stubbed studies
 
 
-@pytest.fixture(scope="module")
-def stubs():
-    """The study runners replaced by stubs that record their settings and write ``files``."""
-    import semiactive.report.compare_section as compare_section
-    import semiactive.report.paper as paper
-    import semiactive.studies.compare as compare
-    import semiactive.studies.control_timing as control_timing
-
-    record = {"calls": [], "files": ["fig.png", "report.html"]}
-
-    def write(out):
-        for name in record["files"]:
-            (out / name).write_text("stub")
-
-    def write_paper(out, settings, hydraulic, ride):
-        record["calls"].append(("paper", settings, hydraulic, ride))
-        write(out)
-        return {"metrics": {"claim": {"holds_for_whole_record": False,
-                                      "whole_record_change_percent": -1.0,
-                                      "bands_where_it_holds": []}}}
-
-    def run_study(settings):
-        record["calls"].append(("compare", settings))
-        return types.SimpleNamespace(elapsed=0.0,
-                                     table=types.SimpleNamespace(findings=lambda: []))
-
-    def run_timing_study():
-        record["calls"].append(("timing",))
-
-    def write_report(out, study, timing):
-        write(out)
-        return {"hysteresis": {"continuous_time_range": None, "coexisting": False}}
-
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(paper, "write_paper", write_paper)
-        patch.setattr(compare, "run_study", run_study)
-        patch.setattr(control_timing, "run_timing_study", run_timing_study)
-        patch.setattr(compare_section, "write_report", write_report)
-        yield record
-
-
 def run(argv):
     """(exit code, stdout, stderr) of ``semiactive argv``, in this process."""
     out, err = io.StringIO(), io.StringIO()

@@ -50,7 +50,7 @@ _DEFINED_IN = {"QuarterCar": "vehicle", "gamt": "vehicle", "damping_for_gamt": "
 """Names of the package defined in a submodule, with that submodule."""
 _SHADOWED = ("simulate", "parameter_sets")
 """Submodules whose name the package gives to the function they define."""
-_UNKEYED = ("_compiled", "exceptions", "cli", "_output")
+_UNKEYED = ("_compiled", "exceptions", "cli", "_output", "progress")
 """Submodules executed outside ``keyed_numba_cache()``: they compile nothing and import nothing
 that does (``_compiled`` defines the context itself)."""
 

@@ -17,6 +17,7 @@ from typing import NamedTuple
 
 from . import __version__, _output
 from .exceptions import IncompatibleComponentsError, ParameterError, SimulationError
+from .progress import Progress
 
 KMH = 1.0 / 3.6
 """One km/h in m/s [m/s]."""
@@ -226,7 +227,8 @@ def _paper(args) -> int:
     if ride.profile is not None:
         check_profile(command, ride)
     claim = claim_folder(command, args)
-    output = write_paper(claim.folder, settings, hydraulic, ride)
+    output = write_paper(claim.folder, settings, hydraulic, ride,
+                         progress=Progress(4, quiet=args.quiet))
     written = _output.record(claim.folder, args.command_line, __version__)
     verdict = output["metrics"]["claim"]
     figures = sum(name.endswith(".png") for name in written)
@@ -283,12 +285,16 @@ def _compare(args) -> int:
         raise ParameterError(f"{command}: `--dt`={settings.dt:g} s with `--speeds` up to "
                              f"{max(speeds):g} km/h: {error}") from None
     claim = claim_folder(command, args)
-    study = run_study(settings)
+    progress = Progress(2 if args.no_timing else 3, quiet=args.quiet)
+    with progress.stage("every control law on the chirp, step, bump and ISO roads"):
+        study = run_study(settings)
     timing = None
     if not args.no_timing:
         from .studies.control_timing import run_timing_study
-        timing = run_timing_study()
-    metrics = write_report(claim.folder, study, timing)
+        with progress.stage("control timing: sensing, period, delay, switching"):
+            timing = run_timing_study()
+    with progress.stage("figures and report"):
+        metrics = write_report(claim.folder, study, timing)
     written = _output.record(claim.folder, args.command_line, __version__)
     h = metrics["hysteresis"]
     figures = sum(name.endswith(".png") for name in written)
@@ -335,6 +341,9 @@ def parser() -> argparse.ArgumentParser:
                             "[mm]' columns (units in the header), or an OpenCRG .crg file")
     paper.add_argument("--profile-speed", type=float, default=60.0,
                        help="speed over the measured profile [km/h] (default 60)")
+    paper.add_argument("--quiet", action="store_true",
+                       help="no progress on stderr (none is written when it is not a "
+                            "terminal either)")
     paper.set_defaults(run=_paper)
     comp = commands.add_parser("compare", help="compare every control law of the library "
                                "against passive on the chirp, step, bump and ISO roads")
@@ -362,6 +371,9 @@ def parser() -> argparse.ArgumentParser:
     comp.add_argument("--no-timing", action="store_true",
                       help="leave out the control-timing study (sensing, controller period "
                            "and delay, neutral position, jerk-free switching; about 30 s)")
+    comp.add_argument("--quiet", action="store_true",
+                      help="no progress on stderr (none is written when it is not a terminal "
+                           "either)")
     comp.set_defaults(run=_compare)
     return top
 

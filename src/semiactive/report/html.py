@@ -10,6 +10,7 @@ body { font-family: system-ui, sans-serif; max-width: 1000px; margin: 2em auto; 
 h1 { font-size: 1.6em; } h2 { font-size: 1.25em; margin-top: 2em; border-bottom: 1px solid #ddd; }
 table { border-collapse: collapse; font-size: 0.85em; margin: 1em 0; }
 th, td { border: 1px solid #ccc; padding: 3px 7px; text-align: right; }
+td { white-space: nowrap; }  /* a value ("+44.8 %") never breaks over two lines */
 th { background: #f3f3f3; } td:first-child, th:first-child { text-align: left; }
 td.good { background: #e3f4e3; } td.bad { background: #f8e1e1; }
 figure { margin: 1.2em 0; } figure img { max-width: 100%; border: 1px solid #eee; }

@@ -10,6 +10,7 @@ from dataclasses import asdict
 import numpy as np
 
 from .. import __version__, control, dampers
+from ..progress import Progress
 from ..simulate import simulate
 from ..studies import compare
 from ..studies import goszczak2020 as study
@@ -99,7 +100,8 @@ def _verdict_text(verdict):
 def write_paper(out_dir, settings: study.SeedSettings | None = None,
                 hydraulic: HydraulicSettings | None = None,
                 ride: RideSettings | None = None,
-                comparison: compare.CompareSettings | None = None) -> dict:
+                comparison: compare.CompareSettings | None = None,
+                progress: Progress | None = None) -> dict:
     """Run the seed study and write figures, metrics.json and report.html into ``out_dir``.
 
     out_dir : str or Path - output folder (created if missing)
@@ -108,34 +110,27 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
     ride : RideSettings - the ride part (ISO road, speeds, GAMT sweep, measured profile)
     comparison : CompareSettings - Part 4, every law compared; None: the defaults of
         `semiactive compare` (about a minute, most of it the reference-solver checks)
+    progress : Progress - announces the four stages; None: silent
     """
     settings = settings or study.SeedSettings()
+    progress = progress or Progress.silent()
     out = pathlib.Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    cases = study.run_cases(settings)
-    passive, semi = cases["passive_chirp"], cases["semi_chirp"]
+    with progress.stage("ideal dampers: chirp, step and sine"):
+        cases, paths = _ideal_runs(settings, out)
+        sensitivity = _c_min_sensitivity(cases, settings)
+    passive, semi, car = cases["passive_chirp"], cases["semi_chirp"], cases["car"]
     rows = study.band_table(passive, semi, cases["chirp"], settings.band_width)
     verdict = study.claim_verdict(rows)
-    sensitivity = _c_min_sensitivity(cases, settings)
     step = _step_metrics(cases["passive_step"], cases["semi_step"])
-    car = cases["car"]
-    paths = {
-        "fig05": figures.fig05_switching_periods(cases["passive_sine"], settings.sine_frequency,
-                                                 out / "fig05_switching_periods.png"),
-        "fig06": figures.fig06_inputs(cases["chirp"], cases["step"], passive.time,
-                                      cases["passive_step"].time, out / "fig06_inputs.png"),
-        "fig09": figures.fig09_passive_response(passive, cases["passive_step"],
-                                                out / "fig09_passive_response.png"),
-        "fig14": figures.fig14_body_response(passive, semi, out / "fig14_body_response.png"),
-        "fig15": figures.fig15_control_system(semi, (6.0, 8.0), out / "fig15_control_system.png"),
-        "claim": figures.fig_claim_by_frequency(passive, semi, cases["chirp"],
-                                                out / "claim_by_frequency.png"),
-    }
-    hydraulic_parts, hydraulic_metrics = hydraulic_section.build(out, settings, hydraulic)
-    ride_parts, ride_metrics = ride_section.build(out, ride)
-    compare_parts, compare_metrics = compare_section.build(
-        out, compare.run_study(comparison))
+    with progress.stage("hydraulic damper"):
+        hydraulic_parts, hydraulic_metrics = hydraulic_section.build(out, settings, hydraulic)
+    with progress.stage("ride on ISO 8608 roads"):
+        ride_parts, ride_metrics = ride_section.build(out, ride)
+    with progress.stage("every control law compared"):
+        compare_parts, compare_metrics = compare_section.build(
+            out, compare.run_study(comparison))
     elapsed = time.perf_counter() - start
     f_body, f_wheel = car.natural_frequencies()
     metrics = {
@@ -160,6 +155,25 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
                      + compare_parts)
     (out / "report.html").write_text(page)
     return {"metrics": metrics, "files": {k: str(v) for k, v in paths.items()}}
+
+
+def _ideal_runs(settings, out):
+    """(the ideal-damper runs of ``study.run_cases``, the paths of their figures in ``out``)."""
+    cases = study.run_cases(settings)
+    passive, semi = cases["passive_chirp"], cases["semi_chirp"]
+    paths = {
+        "fig05": figures.fig05_switching_periods(cases["passive_sine"], settings.sine_frequency,
+                                                 out / "fig05_switching_periods.png"),
+        "fig06": figures.fig06_inputs(cases["chirp"], cases["step"], passive.time,
+                                      cases["passive_step"].time, out / "fig06_inputs.png"),
+        "fig09": figures.fig09_passive_response(passive, cases["passive_step"],
+                                                out / "fig09_passive_response.png"),
+        "fig14": figures.fig14_body_response(passive, semi, out / "fig14_body_response.png"),
+        "fig15": figures.fig15_control_system(semi, (6.0, 8.0), out / "fig15_control_system.png"),
+        "claim": figures.fig_claim_by_frequency(passive, semi, cases["chirp"],
+                                                out / "claim_by_frequency.png"),
+    }
+    return cases, paths
 
 
 def _ideal_parts(metrics, settings, paths):
