@@ -1,3 +1,6 @@
+import os
+import shutil
+import subprocess
 import types
 
 import pytest
@@ -70,3 +73,44 @@ def stubs():
         patch.setattr(control_timing, "run_timing_study", run_timing_study)
         patch.setattr(compare_section, "write_report", write_report)
         yield record
+
+
+CHROMIUM, CHROMEDRIVER = "/usr/bin/chromium", "/usr/bin/chromedriver"
+"""Debian's Chromium and its WebDriver (packages chromium, chromium-driver)."""
+
+
+def _browser_or_reason():
+    """None when Chromium and its driver are there (installed now with apt-get where the tests
+    run as root), else why a browser test cannot run."""
+    if os.path.exists(CHROMIUM) and os.path.exists(CHROMEDRIVER):
+        return None
+    if shutil.which("apt-get") is None or os.geteuid() != 0:
+        return "Chromium is not installed and apt-get cannot install it here (not root)"
+    completed = subprocess.run(["apt-get", "install", "-y", "-q", "chromium", "chromium-driver"],
+                               capture_output=True, text=True,
+                               env={**os.environ, "DEBIAN_FRONTEND": "noninteractive"})
+    if completed.returncode != 0 or not os.path.exists(CHROMEDRIVER):
+        return f"apt-get could not install chromium: {completed.stderr.strip()[-300:]}"
+    return None
+
+
+@pytest.fixture(scope="module")
+def browser():
+    """Headless Chromium under WebDriver, its console log kept; skips, saying why, only where
+    Chromium is missing and cannot be installed."""
+    reason = _browser_or_reason()
+    if reason:
+        print(f"skipping the browser test: {reason}")
+        pytest.skip(reason)
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+
+    options = webdriver.ChromeOptions()
+    options.binary_location = CHROMIUM
+    for argument in ("--headless=new", "--no-sandbox", "--disable-gpu",
+                     "--disable-dev-shm-usage", "--window-size=1280,1600"):
+        options.add_argument(argument)
+    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
+    yield driver
+    driver.quit()

@@ -3,6 +3,7 @@
 import json
 import math
 import pathlib
+import re
 import subprocess
 import sys
 
@@ -63,6 +64,9 @@ def test_paper_writes_figures_metrics_and_report(paper):
     assert len(metrics["bands"]) == 1 + 8
     html = (out / "report.html").read_text()
     assert "Verdict on the seed" in html and "<table>" in html
+    # it stands alone: every figure embedded, nothing loaded from its folder or a network
+    assert html.count('<img src="data:image/png;base64,') == html.count("<img ") > 10
+    assert not re.search(r"""(src|href)=["'](?!data:|#)""", html)
     # in our model the seed's law raises the peak body acceleration of the whole chirp (its
     # low-frequency bands; the claim holds only in the bands above the body resonance: README)
     claim = metrics["claim"]

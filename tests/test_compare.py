@@ -3,6 +3,7 @@ relative to passive, the findings, the frequency-resolved gains, the seed law's 
 solutions near 7.45-7.5 Hz and the command line. Reduced settings throughout."""
 
 import json
+import shutil
 import subprocess
 import sys
 
@@ -14,6 +15,7 @@ from semiactive.exceptions import ParameterError
 from semiactive.studies import compare
 from semiactive.studies import compare_hysteresis as hy
 from semiactive.studies import frequency as fr
+from page_checks import page_state
 
 KMH = 1 / 3.6
 
@@ -301,9 +303,30 @@ def _cli(*args):
                           capture_output=True, text=True)
 
 
-def test_cli_writes_the_report_and_the_metrics(tmp_path):
-    completed = _cli("--out", str(tmp_path), "--cars", "megane", "--speeds", "90",
-                     "--seeds", "1", "--duration", "6", "--no-reference", "--no-timing")
+@pytest.fixture(scope="module")
+def cli_report(tmp_path_factory):
+    """(the folder, the completed `semiactive compare` of one car, speed and short road)."""
+    out = tmp_path_factory.mktemp("compare") / "out"
+    return out, _cli("--out", str(out), "--cars", "megane", "--speeds", "90", "--seeds", "1",
+                     "--duration", "6", "--no-reference", "--no-timing")
+
+
+def test_the_report_renders_alone_in_a_browser(cli_report, browser, tmp_path):
+    """report.html copied away from its folder: every figure renders (embedded), the console
+    shows no error, no table value wraps over two lines, and a screenshot is taken."""
+    out, completed = cli_report
+    assert completed.returncode == 0, completed.stderr
+    alone = tmp_path / "report.html"
+    shutil.copy(out / "report.html", alone)
+    images, errors, wrapped = page_state(browser, alone.as_uri())
+    assert len(images) >= 4 and all(loaded and width > 100 for loaded, width in images), images
+    assert errors == [] and wrapped == []
+    shot = tmp_path / "report.png"
+    assert browser.save_screenshot(str(shot)) and shot.stat().st_size > 20_000
+
+
+def test_cli_writes_the_report_and_the_metrics(cli_report):
+    tmp_path, completed = cli_report
     assert completed.returncode == 0, completed.stderr
     assert (tmp_path / "report.html").stat().st_size > 10_000
     for name in ("compare_tradeoff_megane.png", "compare_gains_megane.png",
@@ -317,6 +340,7 @@ def test_cli_writes_the_report_and_the_metrics(tmp_path):
     assert metrics["hysteresis"]["branch_ends"] == [None, None]
     html = (tmp_path / "report.html").read_text()
     assert "Part 4" in html and "7.45-7.5 Hz" in html and "Who wins where" in html
+    assert html.count('<img src="data:image/png;base64,') == html.count("<img ") >= 4
     assert "two periodic solutions" in completed.stdout
 
 

@@ -496,5 +496,5 @@ def write_report(out_dir, study, timing=None) -> dict:
         parts.append(timing_section(timing, out))
         metrics["timing"] = jsonable(timing.to_dict())
     (out / "metrics.json").write_text(json.dumps(metrics, indent=2))
-    (out / "report.html").write_text(html.page("Every control law compared", parts))
+    (out / "report.html").write_text(html.page("Every control law compared", parts, out))
     return metrics

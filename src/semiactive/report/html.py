@@ -1,8 +1,13 @@
-"""A minimal, dependency-free HTML report builder (figures are files next to the page)."""
+"""A minimal, dependency-free HTML report builder. The page stands alone: its figures, written
+as PNG files next to it, are embedded in it as data URIs, so the one file can be mailed or
+opened anywhere without a network or its folder."""
 
 from __future__ import annotations
 
+import base64
 import html
+import pathlib
+import re
 
 STYLE = """
 body { font-family: system-ui, sans-serif; max-width: 1000px; margin: 2em auto; color: #222;
@@ -53,10 +58,27 @@ def table(header: list[str], rows: list[list], classes: list[list[str]] | None =
     return f"<div class='wide'><table><tr>{head}</tr>{''.join(body)}</table></div>"
 
 
-def page(title: str, parts: list[str]) -> str:
+_FIGURE_SOURCE = re.compile(r'<img src="([^":/]+\.png)"')
+
+
+def page(title: str, parts: list[str], folder) -> str:
+    """The whole page of ``parts``, each figure (``figure(name, ...)``, a PNG file in
+    ``folder``) embedded as a data URI.
+
+    title : str - page title and heading [-]
+    parts : list of str - HTML parts from the builders of this module [-]
+    folder : str or Path - the folder holding the figures' files [-]
+    """
+    folder = pathlib.Path(folder)
+
+    def embedded(match):
+        data = base64.b64encode((folder / html.unescape(match[1])).read_bytes()).decode()
+        return f'<img src="data:image/png;base64,{data}"'
+
+    body = _FIGURE_SOURCE.sub(embedded, "".join(parts))
     return (f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
             f"<title>{escape(title)}</title><style>{STYLE}</style></head><body>"
-            f"<h1>{escape(title)}</h1>{''.join(parts)}</body></html>")
+            f"<h1>{escape(title)}</h1>{body}</body></html>")
 
 
 def section(title: str) -> str:

@@ -152,7 +152,7 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
     (out / "metrics.json").write_text(json.dumps(metrics, indent=2))
     page = html.page("The seed study reproduced",
                      _ideal_parts(metrics, settings, paths) + hydraulic_parts + ride_parts
-                     + compare_parts)
+                     + compare_parts, out)
     (out / "report.html").write_text(page)
     return {"metrics": metrics, "files": {k: str(v) for k, v in paths.items()}}
 
