@@ -341,6 +341,8 @@ def test_cli_writes_the_report_and_the_metrics(cli_report):
     html = (tmp_path / "report.html").read_text()
     assert "Part 4" in html and "7.45-7.5 Hz" in html and "Who wins where" in html
     assert html.count('<img src="data:image/png;base64,') == html.count("<img ") >= 4
+    assert "Provenance and references" in html and f"<td>{np.__version__}</td>" in html
+    assert "law comparison: seeds</td><td>1</td>" in html and "Karnopp" in html
     assert "two periodic solutions" in completed.stdout
 
 

@@ -21,6 +21,7 @@ from ..studies import frequency as freq
 from ..studies.compare import KMH, TABLE_METRICS
 from ..studies.compare_hysteresis import BRANCHES
 from . import html, jsonable
+from .provenance import provenance_part
 
 METRIC_HEADERS = {"a_w": "a_w", "vdv": "VDV", "tyre_load_ratio": "tyre load",
                   "travel_rms": "travel RMS", "travel_peak": "travel peak",
@@ -496,5 +497,8 @@ def write_report(out_dir, study, timing=None) -> dict:
         parts.append(timing_section(timing, out))
         metrics["timing"] = jsonable(timing.to_dict())
     (out / "metrics.json").write_text(json.dumps(metrics, indent=2))
-    (out / "report.html").write_text(html.page("Every control law compared", parts, out))
+    settings = {"law comparison": metrics["settings"],
+                "7.45-7.5 Hz study": metrics["hysteresis_settings"]}
+    (out / "report.html").write_text(html.page("Every control law compared",
+                                               parts + provenance_part(settings), out))
     return metrics

@@ -81,5 +81,9 @@ def page(title: str, parts: list[str], folder) -> str:
             f"<h1>{escape(title)}</h1>{body}</body></html>")
 
 
+def numbered_list(items: list[str]) -> str:
+    return "<ol>" + "".join(f"<li>{escape(item)}</li>" for item in items) + "</ol>"
+
+
 def section(title: str) -> str:
     return f"<h2>{escape(title)}</h2>"

@@ -19,6 +19,7 @@ from ..studies.hydraulic_seed import HydraulicSettings
 from ..studies.ride import RideSettings
 from ..vehicle import gamt
 from . import compare_section, html, hydraulic_section, ride_section
+from .provenance import provenance_part
 
 SENSITIVITY_FRACTIONS = (0.0, 0.01, 0.05, 0.1, 0.25)
 """Soft damping as fractions of c_max for the c_min sensitivity table [-]."""
@@ -152,7 +153,11 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
     (out / "metrics.json").write_text(json.dumps(metrics, indent=2))
     page = html.page("The seed study reproduced",
                      _ideal_parts(metrics, settings, paths) + hydraulic_parts + ride_parts
-                     + compare_parts, out)
+                     + compare_parts + provenance_part({
+                         "ideal dampers": metrics["settings"],
+                         "hydraulic damper": hydraulic_metrics["hydraulic_settings"],
+                         "ride": ride_metrics["settings"],
+                         "law comparison": compare_metrics["settings"]}), out)
     (out / "report.html").write_text(page)
     return {"metrics": metrics, "files": {k: str(v) for k, v in paths.items()}}
 
