@@ -240,6 +240,13 @@ def _paper(args) -> int:
     return 0
 
 
+def _list(args) -> int:
+    from .catalogue import listing
+
+    print(listing(args.kind), end="")
+    return 0
+
+
 def _compare(args) -> int:
     command = "compare"
     speeds = number_list(command, "--speeds", args.speeds, COMPARE_RANGES["--speeds"])
@@ -375,6 +382,11 @@ def parser() -> argparse.ArgumentParser:
                       help="no progress on stderr (none is written when it is not a terminal "
                            "either)")
     comp.set_defaults(run=_compare)
+    listed = commands.add_parser("list", help="the parameter sets, roads, dampers and laws, "
+                                 "with their parameters, units and sources")
+    listed.add_argument("kind", nargs="?", default=None,
+                        help="only one kind: parameter-sets, roads, dampers or laws")
+    listed.set_defaults(run=_list)
     return top
 
 

@@ -33,6 +33,8 @@ from .chambers import ChamberModel
 from ._validation import check_choice, check_fields
 from .exceptions import ParameterError
 
+__all__ = ["Damper", "Linear", "TwoState", "Continuous", "Active", "Hydraulic"]
+
 _NO_TABLE = np.zeros((2, 2))
 
 
@@ -61,6 +63,8 @@ class Damper:
     """
 
     batch_fields: ClassVar[tuple[str, ...]] = ()
+    citation: ClassVar[str] = ""
+    """Where the damper model comes from ("" when it is generic)."""
     controllable: ClassVar[bool] = False
     active: ClassVar[bool] = False
     linear_in_velocity: ClassVar[bool] = True
@@ -171,6 +175,8 @@ class TwoState(Damper):
     c_max: float = 2200.0
     time_constant: float = 0.0
 
+    citation: ClassVar[str] = ("Goszczak et al. 2020, doi:10.21595/jve.2020.20578 (its ideal "
+                               "semi-active damper)")
     batch_fields: ClassVar[tuple[str, ...]] = ("c_min", "c_max", "time_constant")
     range_fields: ClassVar[tuple[str, ...]] = ("c_max",)
     controllable: ClassVar[bool] = True
@@ -201,6 +207,7 @@ class Continuous(TwoState):
     demand u linearly (an ideal CDC or MR damper); fields as ``TwoState``."""
 
     two_levels: ClassVar[bool] = False
+    citation: ClassVar[str] = ""
     target_law: ClassVar = staticmethod(_continuous_target)
 
 
@@ -311,7 +318,7 @@ class Hydraulic(Damper):
     max_speed : float - largest suspension speed of the force table used by the engine; runs
         that exceed it are flagged in the result [m/s]
     chambers : ChamberModel or None - compressible chambers (bulk modulus, volumes, precharge);
-        None uses the quasi-static force law (the default, and what the seed's model does)
+        None uses the quasi-static force law (the default, and what the seed's model does) [-]
 
     The opening k (the seed's k) is 0 with the bypass closed (full damping) and 1 fully open;
     it scales the bypass AREA linearly. A damping demand of 1 (firm) commands k = 0, a demand of
@@ -333,6 +340,8 @@ class Hydraulic(Damper):
     max_speed: float = 5.0
     chambers: ChamberModel | None = None
 
+    citation: ClassVar[str] = ("Goszczak et al. 2020, doi:10.21595/jve.2020.20578 (Figs. 7-8 and 11, "
+                               "its Amesim model, with Amesim's flow-number orifice law)")
     batch_fields: ClassVar[tuple[str, ...]] = (
         "piston_diameter", "rod_diameter", "flow_rate", "pressure_drop", "density",
         "kinematic_viscosity", "max_flow_coefficient", "critical_flow_number",

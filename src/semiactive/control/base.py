@@ -48,10 +48,11 @@ class Controller:
         this much later, a whole number of steps [s]
     hysteresis : float - on-off laws only: the switching function must pass -hysteresis to go
         firm and +hysteresis to go soft, in the unit of the law's switching function
-        (see its ``switching_unit``); 0 switches at the surface
+        (see its ``switching_unit``); 0 switches at the surface [switching unit]
     rate_limit : float or None - largest change of the demand per second (blending between the
         levels, against switching jerk); None leaves it free [1/s]
     sensing : Sensing - what the ECU measures and how it estimates the velocities; default ideal
+        [-]
     """
 
     period: float | None = None

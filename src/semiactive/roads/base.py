@@ -22,6 +22,8 @@ class Road:
     """Base class of all roads; subclasses implement ``displacement`` and ``velocity``."""
 
     batch_fields: ClassVar[tuple[str, ...]] = ()
+    citation: ClassVar[str] = ""
+    """Where the road comes from ("" when it is generic)."""
     onset_field: ClassVar[str | None] = None
     """The field holding the time the road first leaves zero height (a step's or a bump's
     start); None for a road that moves from t = 0."""

@@ -47,6 +47,8 @@ class Chirp(Road):
     end_frequency: float = 2.5
     sweep_rate: float = 0.2
 
+    citation: ClassVar[str] = ("Goszczak et al. 2020, doi:10.21595/jve.2020.20578 (the variable "
+                               "sinusoid, Fig. 6)")
     batch_fields: ClassVar[tuple[str, ...]] = (
         "amplitude", "start_frequency", "end_frequency", "sweep_rate")
 
@@ -145,6 +147,7 @@ class Step(Road):
     time: float = 0.5
     rise_time: float = 0.0
 
+    citation: ClassVar[str] = "Goszczak et al. 2020, doi:10.21595/jve.2020.20578 (the step, Fig. 6)"
     batch_fields: ClassVar[tuple[str, ...]] = ("height", "time", "rise_time")
     onset_field: ClassVar[str] = "time"
 

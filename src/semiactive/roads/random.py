@@ -69,6 +69,7 @@ class ISO8608(Road):
     band: tuple[float, float] = iso8608.DEFAULT_BAND
     spacing: float | None = None
 
+    citation: ClassVar[str] = "ISO 8608:2016 (the road classes and their displacement PSD)"
     batch_fields: ClassVar[tuple[str, ...]] = ("speed", "seed", "gd_n0")
 
     def __post_init__(self):
