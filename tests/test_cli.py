@@ -100,8 +100,9 @@ def _changes(fresh, reference, where="metrics"):
     numbers = (int, float)
     if (isinstance(reference, numbers) and not isinstance(reference, bool)
             and isinstance(fresh, numbers) and not isinstance(fresh, bool)):
-        if math.isclose(fresh, reference, rel_tol=RELATIVE_TOLERANCE,
-                        abs_tol=ABSOLUTE_TOLERANCE) or (math.isnan(fresh) and math.isnan(reference)):
+        if (math.isclose(fresh, reference, rel_tol=RELATIVE_TOLERANCE,
+                         abs_tol=ABSOLUTE_TOLERANCE)
+                or (math.isnan(fresh) and math.isnan(reference))):
             return []
     elif fresh == reference:
         return []

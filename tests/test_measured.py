@@ -322,7 +322,7 @@ def test_crg_header_that_would_crash_opencrg_is_refused(tmp_path, key, value, ma
         Measured.from_crg(path, speed=5.0)
 
 
-# ------------------------------------------------ profiles as instruments and spreadsheets write them
+# ------------------------------------------- profiles as instruments and spreadsheets write them
 
 PROFILE_X = 0.5 * np.arange(12)
 PROFILE_MM = np.round(5.0 * np.sin(2 * np.pi * PROFILE_X / 4.0), 6)  # as written

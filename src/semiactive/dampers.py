@@ -340,8 +340,8 @@ class Hydraulic(Damper):
     max_speed: float = 5.0
     chambers: ChamberModel | None = None
 
-    citation: ClassVar[str] = ("Goszczak et al. 2020, doi:10.21595/jve.2020.20578 (Figs. 7-8 and 11, "
-                               "its Amesim model, with Amesim's flow-number orifice law)")
+    citation: ClassVar[str] = ("Goszczak et al. 2020, doi:10.21595/jve.2020.20578 (Figs. 7-8 "
+                               "and 11, its Amesim model, with Amesim's flow-number orifice law)")
     batch_fields: ClassVar[tuple[str, ...]] = (
         "piston_diameter", "rod_diameter", "flow_rate", "pressure_drop", "density",
         "kinematic_viscosity", "max_flow_coefficient", "critical_flow_number",

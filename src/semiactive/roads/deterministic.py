@@ -147,7 +147,8 @@ class Step(Road):
     time: float = 0.5
     rise_time: float = 0.0
 
-    citation: ClassVar[str] = "Goszczak et al. 2020, doi:10.21595/jve.2020.20578 (the step, Fig. 6)"
+    citation: ClassVar[str] = ("Goszczak et al. 2020, doi:10.21595/jve.2020.20578 (the step, "
+                               "Fig. 6)")
     batch_fields: ClassVar[tuple[str, ...]] = ("height", "time", "rise_time")
     onset_field: ClassVar[str] = "time"
 
