@@ -1,5 +1,6 @@
-"""Every Python snippet of the documentation (README.md and docs/*.md) runs as written, in a
-fresh folder, with the installed package: a snippet that drifts from the code fails here."""
+"""The documentation: the site builds with mkdocs in strict mode (a broken link or reference
+fails), its API reference holds the docstrings, and every Python snippet of README.md and
+docs/*.md runs as written, in a fresh folder: a snippet that drifts from the code fails here."""
 
 import pathlib
 import re
@@ -21,7 +22,18 @@ def snippets():
 
 def test_the_documentation_has_snippets_to_run():
     pages = {name for name, _, _ in snippets()}
-    assert {"README.md", "engine.md", "control_timing.md"} <= pages
+    assert {"README.md", "index.md", "engine.md", "control_timing.md"} <= pages
+
+
+def test_the_site_builds_with_its_api_reference(tmp_path):
+    site = tmp_path / "site"
+    completed = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict",
+                                "--config-file", str(ROOT / "mkdocs.yml"), "--site-dir",
+                                str(site)], capture_output=True, text=True)
+    assert completed.returncode == 0, completed.stderr[-3000:]
+    api = (site / "api" / "index.html").read_text()
+    assert "sprung_mass" in api and "piston_diameter" in api and "Karnopp" in api
+    assert (site / "index.html").exists() and (site / "glossary" / "index.html").exists()
 
 
 @pytest.mark.parametrize("page, index, code", snippets(),

@@ -424,7 +424,7 @@ class Hydraulic(Damper):
     def equivalent_coefficient(self, velocity, opening=0.0):
         """Equivalent linear coefficient F(v) / v [N s/m] (its laminar limit at v = 0).
 
-        velocity : array_like [m/s]; opening : array_like, bypass opening in [0, 1] [-]
+        velocity : array_like [m/s]; opening : array_like, bypass opening from 0 to 1 [-]
         """
         area, valve, bypass = self._geometry()
         return hydraulics.equivalent_damping_coefficient(

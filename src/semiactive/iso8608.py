@@ -262,7 +262,7 @@ def check_variance(owner: str, gd_n0, n_low: float, n_high: float, waviness: flo
 
 
 def band_variance(gd_n0, n_low, n_high, waviness=ISO_WAVINESS):
-    """Variance of the road height in the band [n_low, n_high] [m^2]; for w = 2 it is
+    """Variance of the road height in the band from n_low to n_high [m^2]; for w = 2 it is
     Gd(n0) n0^2 (1/n_low - 1/n_high).
 
     gd_n0 : float - PSD level at n0 [m^3]

@@ -474,7 +474,7 @@ def lift_off_share(tyre_force, static_load):
 
     tyre_force : array_like, 1-D or 2-D (case, time) - dynamic tyre force, + = compression [N]
     static_load : float or array_like (n_case,) - static tyre load, > 0 [N]
-    returns : float or ndarray (n_case,) - share of samples, in [0, 1] [-]
+    returns : float or ndarray (n_case,) - share of samples, from 0 to 1 [-]
     """
     force = _signal("lift_off_share", tyre_force, "tyre_force", "N")
     load = _per_case("lift_off_share", "static_load", static_load, force, "N")
@@ -508,7 +508,7 @@ def travel_beyond_share(deflection, stroke_limit):
 
     deflection : array_like, 1-D or 2-D (case, time) - suspension deflection [m]
     stroke_limit : float or array_like (n_case,) - allowed travel either way, > 0 [m]
-    returns : float or ndarray (n_case,) - share of samples, in [0, 1] [-]
+    returns : float or ndarray (n_case,) - share of samples, from 0 to 1 [-]
     """
     x = _signal("travel_beyond_share", deflection, "deflection", "m")
     limit = _per_case("travel_beyond_share", "stroke_limit", stroke_limit, x, "m")

@@ -1,0 +1,25 @@
+site_name: semiactive
+site_description: Damping control in semi-active car suspensions
+docs_dir: docs
+strict: true
+nav:
+  - Getting started: index.md
+  - Guides:
+      - The engine, and extending it: engine.md
+      - Inputs, errors and warnings: inputs.md
+      - Ride indicators: indicators.md
+      - Every control law compared: compare.md
+      - Control timing: control_timing.md
+  - Glossary: glossary.md
+  - API reference: api.md
+plugins:
+  - search
+  - mkdocstrings:
+      handlers:
+        python:
+          paths: [src]
+          options:
+            docstring_style: null
+            show_source: false
+            members_order: source
+            show_root_heading: true
