@@ -420,3 +420,10 @@ def test_the_fast_reader_and_the_line_by_line_reader_agree(tmp_path):
         slow = Measured.from_csv(other, speed=10.0)
         assert np.array_equal(fast.distance, slow.distance)
         assert np.array_equal(fast.height, slow.height)
+
+
+@pytest.mark.parametrize("start", ["   \n", "\t\n", "\n"])
+def test_a_blank_first_line_is_named(tmp_path, start):
+    path = write(tmp_path, "blank_start.csv", (start + "0, 1\n1, 2\n2, 3\n3, 4\n").encode())
+    with pytest.raises(ParameterError, match="blank_start.csv, line 1: blank line"):
+        Measured.from_csv(path, speed=1.0, distance_unit="m", height_unit="m")

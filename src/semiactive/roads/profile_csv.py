@@ -125,8 +125,8 @@ def _content(where: str, text: str) -> tuple[str, np.ndarray]:
     text = text.rstrip()
     if not text:
         return "", np.zeros(0, dtype=np.int64)
-    if not any(mark in text for mark in ("#", "\n\n", "\n ", "\n\t")):  # no blank lines
-        return text, np.arange(1, text.count("\n") + 2)
+    if not text[0].isspace() and not any(mark in text for mark in ("#", "\n\n", "\n ", "\n\t")):
+        return text, np.arange(1, text.count("\n") + 2)  # no comment, blank or indented line
     stripped = [line.strip() for line in text.split("\n")]
     blank = [i + 1 for i, line in enumerate(stripped) if not line]
     if blank:
