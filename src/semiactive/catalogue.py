@@ -112,9 +112,8 @@ def components(kind: str | None = None) -> list[Component]:
                           for f in dataclasses.fields(chosen.car)]
             parameters.append(Parameter("damping", chosen.damping, "N s/m",
                                         "nominal passive damper coefficient"))
-            source = chosen.source + (f", doi:{chosen.doi}" if chosen.doi else "")
             out.append(Component("parameter-sets", name, chosen.title, tuple(parameters),
-                                 source))
+                                 chosen.reference))
     for each, module, base in (("roads", roads, roads.Road),
                                ("dampers", dampers, dampers.Damper),
                                ("laws", control, control.Controller)):
@@ -133,9 +132,9 @@ def _shown(value) -> str:
 
 def listing(kind: str | None = None) -> str:
     """The catalogue as text, for `semiactive list [KIND]`."""
-    lines = []
+    lines, listed = [], components(kind)
     for each in KINDS:
-        chosen = [c for c in components(kind) if c.kind == each]
+        chosen = [c for c in listed if c.kind == each]
         if not chosen:
             continue
         lines.append(each.replace("-", " ").capitalize())

@@ -34,6 +34,11 @@ class ParameterSet:
     car: QuarterCar
     damping: float
 
+    @property
+    def reference(self) -> str:
+        """The source with its DOI, as reports and listings cite it."""
+        return self.source + (f", doi:{self.doi}" if self.doi else "")
+
 
 def _names() -> list[str]:
     folder = resources.files(__package__)

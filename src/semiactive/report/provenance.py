@@ -40,8 +40,7 @@ def _value(value) -> str:
 def references() -> list[str]:
     """The sources of every parameter set (the seed paper first), the standards, and the
     citation of every control law of the library."""
-    works = [f"{load(name).source}" + (f", doi:{load(name).doi}" if load(name).doi else "")
-             for name in parameter_sets()]
+    works = [load(name).reference for name in parameter_sets()]
     works += list(STANDARDS)
     laws = [getattr(control, name) for name in control.__all__]
     works += [f"{law.__name__}: {law.citation}" for law in laws

@@ -83,14 +83,14 @@ def read_profile_columns(where: str, text: str, delimiter, distance_unit, height
     max_gap_ratio : float or None - largest step allowed, in median steps; None: any [-]
     """
     body, numbers = _content(where, text)
-    first = body[:body.find("\n")] if "\n" in body else body
+    first = body.partition("\n")[0]
     delimiter = _delimiter(first, delimiter)
     fields = _splitter(delimiter)
     header = None
     if first and not _is_number(fields(first)[0]):
         header = (int(numbers[0]), [parse_label(label.strip("\"'")) for label in fields(first)])
-        body, numbers = body[len(first) + 1:], numbers[1:]
-        first = body[:body.find("\n")] if "\n" in body else body
+        body, numbers = body.partition("\n")[2], numbers[1:]
+        first = body.partition("\n")[0]
     width = len(header[1]) if header else len(fields(first)) if first else 2
     distance = _column(where, header, width, "distance", distance_column, 0)
     height = _column(where, header, width, "height", height_column, 1)
