@@ -105,7 +105,8 @@ def class_psd_level(road_class: str, bound: str = "mean") -> float:
     level = getattr(class_table()[letter], bound)
     if level is None:
         raise ParameterError(f"class_psd_level: class {letter} has no {bound} limit in ISO 8608 "
-                             "(A has no lower, H no upper limit): use bound='mean'")
+                             f"(`road_class`={letter!r} with `bound`={bound!r}; A has no lower, "
+                             "H no upper limit): use bound='mean'")
     return level
 
 
