@@ -47,8 +47,9 @@ def stubs():
         for name in record["files"]:
             (out / name).write_text("stub")
 
-    def write_paper(out, settings, hydraulic, ride, progress):
+    def write_paper(out, settings, hydraulic, ride, comparison, progress, title):
         record["calls"].append(("paper", settings, hydraulic, ride))
+        record["comparison"], record["title"] = comparison, title
         record["progress"] = (progress.enabled, progress.stages)  # as the stub ran
         write(out)
         return {"metrics": {"claim": {"holds_for_whole_record": False,

@@ -40,6 +40,8 @@ def test_readme_example_runs():
 
 @pytest.fixture(scope="module")
 def paper(tmp_path_factory):
+    """The seed study run whole, as examples/seed.toml describes it (tests/test_scenario.py
+    shows that this is what `semiactive paper` runs) with a measured profile added."""
     base = tmp_path_factory.mktemp("paper")
     out = base / "out"  # a new folder: the command refuses to write among foreign files
     profile = base / "profile.csv"  # a made-up profile file: exercises the --profile path only
@@ -47,9 +49,13 @@ def paper(tmp_path_factory):
     height = 5.0 * np.sin(2 * np.pi * distance / 7.0) + 2.0 * np.sin(2 * np.pi * distance / 1.3)
     profile.write_text("distance [m], height [mm]\n"
                        + "".join(f"{d:.3f}, {h:.4f}\n" for d, h in zip(distance, height)))
-    completed = subprocess.run([sys.executable, "-m", "semiactive.cli", "paper", "--out",
-                                str(out), "--profile", str(profile), "--profile-speed", "50"],
-                               capture_output=True, text=True, check=True)
+    seed = (ROOT / "examples" / "seed.toml").read_text()
+    assert "\n[ride]" in seed
+    scenario = base / "seed_with_profile.toml"  # as `semiactive paper --profile-speed 50`
+    scenario.write_text(seed.replace("\n[ride]", f"\n[ride]\nprofile = {profile.name!r}\n"
+                                     f"profile_speed = {50 / 3.6!r}", 1))
+    completed = subprocess.run([sys.executable, "-m", "semiactive.cli", "run", str(scenario),
+                                "--out", str(out)], capture_output=True, text=True, check=True)
     return out, completed.stdout
 
 

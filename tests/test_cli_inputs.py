@@ -17,6 +17,7 @@ from hypothesis import event, given
 from hypothesis import strategies as st
 
 from semiactive import _output, cli
+from semiactive._validation import check_whole_steps
 from semiactive._output import MANIFEST
 
 # --------------------------------------------------------------------------- stubbed studies
@@ -394,4 +395,4 @@ def test_the_range_messages_name_the_option_value_rule_and_fix():
     with pytest.raises(cli.ParameterError, match="not a finite number"):
         cli.check_range("compare", "--duration", math.inf, cli.COMPARE_RANGES["--duration"])
     with pytest.raises(cli.ParameterError, match="e.g. --dt 0.000299994"):
-        cli.check_whole_steps("paper", "--dt", 3e-4, {"the sweep": 10.0})
+        check_whole_steps("paper", "--dt", 3e-4, {"the sweep": 10.0})

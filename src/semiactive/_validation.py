@@ -9,6 +9,7 @@ mistakes that would otherwise overflow deep inside a run and be blamed on the st
 from __future__ import annotations
 
 import difflib
+import math
 from collections.abc import Iterable
 
 import numpy as np
@@ -201,3 +202,16 @@ def check_keys(owner: str, given: Iterable[str], allowed: Iterable[str]) -> None
             suggestion = f"; did you mean {close[0]!r}?" if close else ""
             raise ParameterError(
                 f"{owner}: unknown key {key!r}{suggestion} (allowed: {', '.join(allowed)})")
+
+
+def check_whole_steps(owner: str, name: str, dt: float, durations: dict) -> None:
+    """Refuse a step ``dt`` [s] that is not a whole number of steps in each of ``durations``
+    (description -> duration [s]), as ``simulate`` would, but naming ``owner`` and the
+    setting ``name`` (an option, a key of a file)."""
+    for what, duration in durations.items():
+        steps = duration / dt
+        if abs(steps - round(steps)) > 1e-9 * steps:
+            raise ParameterError(
+                f"{owner}: `{name}`={dt!r} s is not a whole number of steps in {what} "
+                f"({duration!r} s / {dt!r} s = {steps:.10g}): give a step that divides it, "
+                f"e.g. {name} {duration / math.ceil(steps):.6g}")

@@ -93,9 +93,16 @@ def _summary(cls) -> str:
     return inspect.cleandoc(cls.__doc__ or "").split("\n\n")[0].replace("\n", " ")
 
 
-def _classes(module, base) -> list[type]:
-    return [cls for cls in (getattr(module, name) for name in module.__all__)
-            if isinstance(cls, type) and issubclass(cls, base) and cls is not base]
+_MODULES = {"roads": (roads, roads.Road), "dampers": (dampers, dampers.Damper),
+            "laws": (control, control.Controller)}
+"""The module and base class of each component kind."""
+
+
+def classes(kind: str) -> dict[str, type]:
+    """The component classes of ``kind`` ("roads", "dampers" or "laws"), by name."""
+    module, base = _MODULES[check_choice("classes", "kind", kind, _MODULES)]
+    return {name: cls for name, cls in ((name, getattr(module, name)) for name in module.__all__)
+            if isinstance(cls, type) and issubclass(cls, base) and cls is not base}
 
 
 def components(kind: str | None = None) -> list[Component]:
@@ -114,12 +121,10 @@ def components(kind: str | None = None) -> list[Component]:
                                         "nominal passive damper coefficient"))
             out.append(Component("parameter-sets", name, chosen.title, tuple(parameters),
                                  chosen.reference))
-    for each, module, base in (("roads", roads, roads.Road),
-                               ("dampers", dampers, dampers.Damper),
-                               ("laws", control, control.Controller)):
+    for each in _MODULES:
         if kind in (None, each):
             out += [Component(each, cls.__name__, _summary(cls), _parameters(cls),
-                              cls.citation) for cls in _classes(module, base)]
+                              cls.citation) for cls in classes(each).values()]
     return out
 
 

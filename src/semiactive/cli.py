@@ -1,4 +1,4 @@
-"""Command line: `semiactive paper --out DIR` and `semiactive compare --out DIR`.
+"""Command line: `semiactive paper`, `compare`, `run FILE.toml` (each `--out DIR`) and `list`.
 
 Every option is checked before any work; a bad one ends the command with one line on stderr
 naming the option, the value, the rule and a fix, and exit code 2. The ranges come first and
@@ -21,8 +21,6 @@ from .progress import Progress
 
 KMH = 1.0 / 3.6
 """One km/h in m/s [m/s]."""
-PROFILE_MIN_STEPS = 100
-"""Fewest steps of the ride study's run over a measured profile (as ``studies.ride``) [-]."""
 ISO_CASE_STEPS = 10**8
 """Most speeds x seeds x steps of the ISO road batch of `compare` (its road samples alone
 are then 1.6 GB) [-]."""
@@ -119,22 +117,15 @@ def number_list(command: str, option: str, text: str, rule: Range) -> tuple[floa
     return tuple(check_range(command, option, value, rule) for value in values)
 
 
-def check_whole_steps(command: str, option: str, dt: float, durations: dict) -> None:
-    """Refuse a step ``dt`` [s] that is not a whole number of steps in each of ``durations``
-    (description -> duration [s]), as ``simulate`` would, but naming the option."""
-    for name, duration in durations.items():
-        steps = duration / dt
-        if abs(steps - round(steps)) > 1e-9 * steps:
-            raise ParameterError(
-                f"{command}: `{option}`={dt!r} s is not a whole number of steps in {name} "
-                f"({duration!r} s / {dt!r} s = {steps:.10g}): give a step that divides it, "
-                f"e.g. {option} {duration / math.ceil(steps):.6g}")
+PROFILE_FIX = ("give the path of a CSV file (distance [m], height [mm]) or an OpenCRG .crg "
+               "file")
+"""What a bad ``--profile`` path is told to give."""
 
 
-def check_readable_file(command: str, option: str, path: str) -> None:
-    """Refuse a path that is empty, missing, not a file or not readable."""
+def check_readable_file(command: str, option: str, path: str, fix: str = PROFILE_FIX) -> None:
+    """Refuse a path that is empty, missing, not a file or not readable; ``fix`` says what
+    to give instead."""
     where = f"{command}: `{option}`={path!r}"
-    fix = "give the path of a CSV file (distance [m], height [mm]) or an OpenCRG .crg file"
     if not path.strip():
         raise ParameterError(f"{where} is empty: {fix}")
     if not os.path.isfile(path):
@@ -165,32 +156,6 @@ def build(command: str, cls, options: dict, **values):
         raise renamed(error, cls.__name__, command, options) from None
 
 
-def check_profile(command: str, ride) -> None:
-    """Load the measured profile of ``ride`` (RideSettings) now, so that a malformed file,
-    one too short or too finely sampled for its speed fails before the study runs."""
-    from .engine.batch import MAX_STEPS, check_road_step
-    from .studies.ride import load_profile
-
-    where = f"{command}: `--profile`={ride.profile!r}"
-    try:
-        road = load_profile(ride.profile, ride.profile_speed, ride.profile_distance_unit,
-                            ride.profile_height_unit)
-    except (OSError, ValueError) as error:  # ParameterError, or a file that is not text
-        raise ParameterError(f"{where} is not a road profile: {error}") from None
-    speed = f"`--profile-speed`={ride.profile_speed / KMH:g} km/h"
-    steps = math.floor(road.natural_duration / ride.dt + 1e-9)
-    if not PROFILE_MIN_STEPS <= steps <= MAX_STEPS:
-        raise ParameterError(
-            f"{where} lasts {road.natural_duration:.4g} s at {speed}, {steps} steps of "
-            f"{ride.dt:g} s; the ride study needs {PROFILE_MIN_STEPS} to {MAX_STEPS:.0e}: use "
-            "another profile or speed")
-    try:
-        check_road_step(road, ride.dt)
-    except ParameterError as error:
-        raise ParameterError(f"{where} at {speed}: {error}; lower `--profile-speed` or give a "
-                             "less finely sampled profile") from None
-
-
 def claim_folder(command: str, args) -> _output.Claim:
     """Claim the output folder ``args.out`` (see ``semiactive._output.claim``) and say when it
     replaced an earlier run."""
@@ -209,26 +174,58 @@ def _paper(args) -> int:
         check_readable_file(command, "--profile", args.profile)
     _output.check_folder(f"{command}: `--out`", args.out)  # before the heavy imports
 
-    from .report.paper import write_paper
-    from .roads import Chirp
+    from .scenario import SeedScenario
+    from .studies.compare import CompareSettings
     from .studies.goszczak2020 import SeedSettings
     from .studies.hydraulic_seed import HydraulicSettings
     from .studies.ride import RideSettings
 
-    settings = build(command, SeedSettings, {"c_min": "--c-min", "dt": "--dt"},
-                     c_min=args.c_min, dt=args.dt)
-    check_whole_steps(command, "--dt", settings.dt,
+    scenario = SeedScenario(
+        "The seed study reproduced",
+        build(command, SeedSettings, {"c_min": "--c-min", "dt": "--dt"}, c_min=args.c_min,
+              dt=args.dt),
+        build(command, HydraulicSettings, {"valve_time_constant": "--valve-time"},
+              valve_time_constant=args.valve_time),
+        build(command, RideSettings, {}, profile=args.profile,
+              profile_speed=args.profile_speed * KMH),
+        CompareSettings())
+    check_seed(scenario, {"dt": (command, "--dt"), "profile": (command, "--profile"),
+                          "compare_dt": (command, "the law comparison's dt"),
+                          "profile_speed": ("`--profile-speed`",
+                                            f"{args.profile_speed:g} km/h")})
+    return _write_seed(command, args, scenario)
+
+
+def check_seed(scenario, names: dict) -> None:
+    """The checks of a seed study that need its settings: a step that divides the sweep and
+    the step run (and the law comparison's runs), a measured profile that loads and suits its
+    speed and step. ``names`` says how messages name the settings: "dt", "compare_dt" and
+    "profile" -> (owner, name), "profile_speed" -> (name, value with unit)."""
+    from ._validation import check_whole_steps
+    from .roads import Chirp
+    from .studies.ride import check_profile
+
+    settings = scenario.settings
+    check_whole_steps(*names["dt"], settings.dt,
                       {"the seed's sweep": Chirp().natural_duration,
                        "the step run": settings.step_duration})
-    hydraulic = build(command, HydraulicSettings, {"valve_time_constant": "--valve-time"},
-                      valve_time_constant=args.valve_time)
-    ride = build(command, RideSettings, {}, profile=args.profile,
-                 profile_speed=args.profile_speed * KMH)
-    if ride.profile is not None:
-        check_profile(command, ride)
+    comparison = scenario.comparison
+    check_whole_steps(*names["compare_dt"], comparison.dt,
+                      {"the ISO road runs": comparison.duration,
+                       "the step and bump runs": comparison.transient_duration})
+    if scenario.ride.profile is not None:
+        owner, option = names["profile"]
+        check_profile(scenario.ride, f"{owner}: `{option}`", *names["profile_speed"])
+
+
+def _write_seed(command: str, args, scenario) -> int:
+    """Run the seed study ``scenario`` (a ``SeedScenario``) into ``args.out``."""
+    from .report.paper import write_paper
+
     claim = claim_folder(command, args)
-    output = write_paper(claim.folder, settings, hydraulic, ride,
-                         progress=Progress(4, quiet=args.quiet))
+    output = write_paper(claim.folder, scenario.settings, scenario.hydraulic, scenario.ride,
+                         comparison=scenario.comparison, progress=Progress(4, quiet=args.quiet),
+                         title=scenario.title)
     written = _output.record(claim.folder, args.command_line, __version__)
     verdict = output["metrics"]["claim"]
     figures = sum(name.endswith(".png") for name in written)
@@ -237,6 +234,43 @@ def _paper(args) -> int:
           f"{verdict['holds_for_whole_record']} "
           f"({verdict['whole_record_change_percent']:+.1f} %); holds in bands: "
           f"{', '.join(verdict['bands_where_it_holds']) or 'none'}")
+    return 0
+
+
+def _run(args) -> int:
+    command = "run"
+    check_readable_file(command, "FILE", args.file, "give the path of a scenario file (TOML), "
+                        "e.g. examples/seed.toml")
+    _output.check_folder(f"{command}: `--out`", args.out)  # before the heavy imports
+
+    from .scenario import SeedScenario, load_scenario
+
+    scenario = load_scenario(args.file)
+    if isinstance(scenario, SeedScenario):
+        where = f"{args.file}: [ride]"
+        check_seed(scenario, {"dt": (f"{args.file}: [ideal]", "dt"),
+                              "compare_dt": (f"{args.file}: [compare]", "dt"),
+                              "profile": (where, "profile"),
+                              "profile_speed": ("`profile_speed`", None)})
+        return _write_seed(command, args, scenario)
+
+    from .report.scenario_section import write_scenario
+    from .studies.scenario import run_scenario
+
+    claim = claim_folder(command, args)
+    progress = Progress(len(scenario.roads) + 1, quiet=args.quiet)
+    result = run_scenario(scenario, progress)
+    with progress.stage("figures, histories and report"):
+        write_scenario(claim.folder, result, args.file)
+    written = _output.record(claim.folder, args.command_line, __version__)
+    figures = sum(name.endswith(".png") for name in written)
+    print(f"wrote {args.out}/report.html, metrics.json and {figures} figures "
+          f"({result.elapsed:.0f} s)")
+    for road in result.roads:
+        for law in road.laws:
+            print(f"{road.label}, {law.label}: better than passive in "
+                  f"{', '.join(law.better) or 'no metric'}; worse in "
+                  f"{', '.join(law.worse) or 'no metric'}")
     return 0
 
 
@@ -282,6 +316,8 @@ def _compare(args) -> int:
                      cars=cars, seeds=args.seeds, duration=args.duration, dt=args.dt,
                      speeds=tuple(v * KMH for v in speeds), soft_ratio=args.soft_ratio,
                      firm_ratio=args.firm_ratio, hysteresis=hysteresis)
+    from ._validation import check_whole_steps
+
     check_whole_steps(command, "--dt", settings.dt,
                       {"`--duration`": settings.duration,
                        "the step and bump runs": settings.transient_duration})
@@ -382,6 +418,16 @@ def parser() -> argparse.ArgumentParser:
                       help="no progress on stderr (none is written when it is not a terminal "
                            "either)")
     comp.set_defaults(run=_compare)
+    run = commands.add_parser("run", help="run the study a scenario file (TOML) describes "
+                              "into a folder; see examples/ and docs/scenarios.md")
+    run.add_argument("file", help="the scenario file, e.g. examples/seed.toml")
+    run.add_argument("--out", default="results/run",
+                     help="output folder: new, empty, or an earlier run's (its files are "
+                          "replaced)")
+    run.add_argument("--quiet", action="store_true",
+                     help="no progress on stderr (none is written when it is not a terminal "
+                          "either)")
+    run.set_defaults(run=_run)
     listed = commands.add_parser("list", help="the parameter sets, roads, dampers and laws, "
                                  "with their parameters, units and sources")
     listed.add_argument("kind", nargs="?", default=None,

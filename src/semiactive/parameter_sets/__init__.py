@@ -81,4 +81,5 @@ def parameter_set(name: str) -> QuarterCar:
 
 def parameter_sets() -> dict[str, str]:
     """Names of the available parameter sets, each with its title and source."""
-    return {name: f"{load(name).title}. Source: {load(name).source}" for name in _names()}
+    return {name: f"{chosen.title}. Source: {chosen.source}"
+            for name, chosen in ((name, load(name)) for name in _names())}

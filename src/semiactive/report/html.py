@@ -23,6 +23,7 @@ figcaption { font-size: 0.9em; color: #555; }
 .verdict { padding: 0.8em 1em; border-left: 5px solid #c33; background: #fbf1f1; }
 .verdict.holds { border-color: #393; background: #eef8ee; }
 code { background: #f4f4f4; padding: 0 3px; }
+pre { background: #f6f6f6; padding: 0.6em 1em; overflow-x: auto; font-size: 0.85em; }
 .wide { overflow-x: auto; }
 """
 
@@ -79,6 +80,11 @@ def page(title: str, parts: list[str], folder) -> str:
     return (f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
             f"<title>{escape(title)}</title><style>{STYLE}</style></head><body>"
             f"<h1>{escape(title)}</h1>{body}</body></html>")
+
+
+def preformatted(text: str) -> str:
+    """``text`` as it is written (a file quoted in the report)."""
+    return f"<pre>{escape(text)}</pre>"
 
 
 def numbered_list(items: list[str]) -> str:

@@ -102,7 +102,8 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
                 hydraulic: HydraulicSettings | None = None,
                 ride: RideSettings | None = None,
                 comparison: compare.CompareSettings | None = None,
-                progress: Progress | None = None) -> dict:
+                progress: Progress | None = None,
+                title: str = "The seed study reproduced") -> dict:
     """Run the seed study and write figures, metrics.json and report.html into ``out_dir``.
 
     out_dir : str or Path - output folder (created if missing)
@@ -112,6 +113,7 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
     comparison : CompareSettings - Part 4, every law compared; None: the defaults of
         `semiactive compare` (about a minute, most of it the reference-solver checks)
     progress : Progress - announces the four stages; None: silent
+    title : str - the report's title (a scenario file's ``title``) [-]
     """
     settings = settings or study.SeedSettings()
     progress = progress or Progress.silent()
@@ -151,7 +153,7 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
         "hydraulic": hydraulic_metrics, "ride": ride_metrics, "compare": compare_metrics,
     }
     (out / "metrics.json").write_text(json.dumps(metrics, indent=2))
-    page = html.page("The seed study reproduced",
+    page = html.page(title,
                      _ideal_parts(metrics, settings, paths) + hydraulic_parts + ride_parts
                      + compare_parts + provenance_part({
                          "ideal dampers": metrics["settings"],

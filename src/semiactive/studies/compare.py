@@ -34,6 +34,7 @@ from ..simulate import simulate
 from ..vehicle import STANDARD_GRAVITY, QuarterCar, gamt
 from . import frequency as freq
 from . import ride
+from .change import percent_change
 from .compare_hysteresis import (HysteresisSettings, HysteresisStudy, check_integers,
                                  check_numbers, run_hysteresis)
 from .ride import KMH
@@ -291,13 +292,6 @@ def road_cases(settings: CompareSettings) -> tuple[RoadCase, ...]:
     cases += [RoadCase(f"iso_{v / KMH:.0f}", f"ISO {settings.road_class} at {v / KMH:.0f} km/h",
                        settings.duration) for v in settings.speeds]
     return tuple(cases)
-
-
-def percent_change(value, reference):
-    """100 (value / reference - 1) [%]; NaN where the reference is 0."""
-    value, reference = np.asarray(value, dtype=float), np.asarray(reference, dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(reference != 0, 100.0 * (value / reference - 1.0), np.nan)
 
 
 def _pooled(result, shape):

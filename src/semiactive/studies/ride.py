@@ -31,10 +31,13 @@ from ..exceptions import ParameterError
 from ..parameter_sets import parameter_set
 from ..simulate import simulate
 from ..vehicle import QuarterCar, damping_for_gamt, gamt
+from .change import percent_change
 from .frequency import intervals, runs_of_true, spectral_rms
 
 KMH = 1.0 / 3.6
 """One km/h in m/s [m/s]."""
+PROFILE_MIN_STEPS = 100
+"""Fewest steps of the run over a measured profile [-]."""
 SEED_CONSISTENT_RISE = (0.1, 0.25)
 """GAMT range where the seed (Fig. 2, from its ref. [5]) says WP1 and WP2 both grow [-]."""
 SEED_CONSISTENT_FALL = (0.4, 0.6)
@@ -423,13 +426,8 @@ class Comparison:
     def change_percent(self) -> dict[str, np.ndarray]:
         """Semi-active vs passive, 100 (semi / passive - 1), per metric, (S,); NaN where the
         passive value is 0 (e.g. no lift-off) [%]."""
-        out = {}
-        for name in self.passive:
-            passive = np.asarray(self.passive[name], dtype=float)
-            semi = np.asarray(self.semi_active[name], dtype=float)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                out[name] = np.where(passive > 0, 100.0 * (semi / passive - 1.0), np.nan)
-        return out
+        return {name: percent_change(self.semi_active[name], self.passive[name])
+                for name in self.passive}
 
 
 WINDOW_SIGNALS = ("road_displacement", "body_acceleration", "tyre_force", "damping_demand")
@@ -536,8 +534,8 @@ class MeasuredComparison:
 
     def change_percent(self) -> dict[str, float]:
         """Semi-active vs passive per metric [%] (NaN where the passive value is 0)."""
-        return {k: 100.0 * (self.semi_active[k] / self.passive[k] - 1.0)
-                if self.passive[k] > 0 else math.nan for k in self.passive}
+        return {k: float(percent_change(self.semi_active[k], self.passive[k]))
+                for k in self.passive}
 
 
 def load_profile(path, speed: float, distance_unit=None, height_unit=None) -> roads.Measured:
@@ -566,6 +564,41 @@ def _class_estimate(road: roads.Measured) -> dict:
     return {"gd_n0": estimate.gd_n0, "road_class": estimate.road_class, "note": ""}
 
 
+def check_profile(settings: RideSettings, where: str = "ride study: `profile`",
+                  speed_name: str = "`profile_speed`", speed: str | None = None) \
+        -> roads.Measured:
+    """The measured road of ``settings.profile``, loaded now so that a malformed file, one too
+    short or too long for ``PROFILE_MIN_STEPS`` to ``MAX_STEPS`` steps, or too finely sampled
+    for its speed fails before a study runs.
+
+    settings : RideSettings - ``profile``, its units, ``profile_speed`` and ``dt`` [-]
+    where : str - how messages name the profile, e.g. "paper: `--profile`" [-]
+    speed_name : str - how messages name the speed, e.g. "`--profile-speed`" [-]
+    speed : str or None - the speed with its unit as messages give it; None: in m/s [-]
+    """
+    from ..engine.batch import MAX_STEPS, check_road_step
+
+    where = f"{where}={str(settings.profile)!r}"
+    speed = f"{speed_name}={speed or f'{settings.profile_speed:g} m/s'}"
+    try:
+        road = load_profile(settings.profile, settings.profile_speed,
+                            settings.profile_distance_unit, settings.profile_height_unit)
+    except (OSError, ValueError) as error:  # ParameterError, or a file that is not text
+        raise ParameterError(f"{where} is not a road profile: {error}") from None
+    steps = math.floor(road.natural_duration / settings.dt + 1e-9)
+    if not PROFILE_MIN_STEPS <= steps <= MAX_STEPS:
+        raise ParameterError(
+            f"{where} lasts {road.natural_duration:.4g} s at {speed}, {steps} steps of "
+            f"{settings.dt:g} s; the ride study needs {PROFILE_MIN_STEPS} to {MAX_STEPS:.0e}: "
+            "use another profile or speed")
+    try:
+        check_road_step(road, settings.dt)
+    except ParameterError as error:
+        raise ParameterError(f"{where} at {speed}: {error}; lower {speed_name} or give a less "
+                             "finely sampled profile") from None
+    return road
+
+
 def run_measured(settings: RideSettings, car: QuarterCar | None = None) \
         -> MeasuredComparison | None:
     """The seed's law vs passive on the measured profile of ``settings.profile``; None when
@@ -577,14 +610,8 @@ def run_measured(settings: RideSettings, car: QuarterCar | None = None) \
     if settings.profile is None:
         return None
     car = car or seed_car()
-    road = load_profile(settings.profile, settings.profile_speed,
-                        settings.profile_distance_unit, settings.profile_height_unit)
+    road = check_profile(settings)
     steps = math.floor(road.natural_duration / settings.dt + 1e-9)
-    if steps < 100:
-        raise ParameterError(
-            f"ride study: the profile {settings.profile!r} lasts {road.natural_duration:.4g} s "
-            f"at {settings.profile_speed:g} m/s, fewer than 100 steps of {settings.dt:g} s; "
-            "use a longer profile or a lower profile_speed")
     duration = steps * settings.dt
     passive, semi = _pair(car, settings, road, duration, [])
     shape = (1, 1)  # one case, pooled over a one-seed axis

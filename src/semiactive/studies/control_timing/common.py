@@ -11,6 +11,7 @@ import numpy as np
 from ... import control, dampers
 from ...simulate import simulate
 from .. import ride
+from ..change import percent_change
 from .settings import TimingSettings
 
 
@@ -60,11 +61,6 @@ def law_damper(law, settings: TimingSettings):
     continuous one, both from c_min to c_max [N s/m]."""
     kind = dampers.TwoState if law.on_off else dampers.Continuous
     return kind(c_min=settings.c_min, c_max=settings.c_max)
-
-
-def percent_change(value, reference):
-    """100 (value / reference - 1) [%] (arrays broadcast)."""
-    return 100.0 * (np.asarray(value, dtype=float) / reference - 1.0)
 
 
 def gain_percent(a_w, passive_a_w):
