@@ -5,6 +5,8 @@ strict: true
 nav:
   - Getting started: index.md
   - Guides:
+      - Scenario files: scenarios.md
+      - How to choose a control law: choosing_a_law.md
       - The engine, and extending it: engine.md
       - Inputs, errors and warnings: inputs.md
       - Ride indicators: indicators.md
