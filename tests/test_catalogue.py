@@ -5,7 +5,6 @@ import contextlib
 import dataclasses
 import io
 
-import pytest
 
 import semiactive as sa
 from semiactive import catalogue, cli
@@ -67,6 +66,8 @@ def test_semiactive_list_prints_each_kind_with_units_and_sources():
     for heading in ("Parameter sets", "Roads", "Dampers", "Laws"):
         assert f"\n{heading}\n" in f"\n{out}"
     assert "    piston_diameter = 0.04 [m]  piston diameter D" in out
+    assert "    hydraulic.flow_rate = 0.001144 [m^3/s]  its hydraulic damper's" in out
+    assert "    soft_damping = 22.0 [N s/m]" in out and "hydraulic damper: Goszczak" in out
     assert "Karnopp, Crosby & Harwood 1974" in out and "ISO 8608:2016" in out
     code, laws, _ = _run(["list", "laws"])
     assert code == 0 and laws.startswith("Laws\n") and "Dampers" not in laws

@@ -12,6 +12,41 @@ def test_seed_table_1_values(car):
     assert load("goszczak2020").damping == 2200.0
 
 
+def test_the_seed_dampers_are_its_cited_parameter_set():
+    """The seed's hydraulic damper (its Figs. 7-8 and 11) and soft level are values of the
+    goszczak2020 file, and every default that means the seed's damper is read from there."""
+    from semiactive.studies.compare_hysteresis import HysteresisSettings
+    from semiactive.studies.control_timing import TimingSettings
+    from semiactive.studies.goszczak2020 import SeedSettings
+    from semiactive.studies.ride import RideSettings
+
+    seed = load("goszczak2020")
+    assert seed.hydraulic == {"piston_diameter": 0.040, "rod_diameter": 0.012,
+                              "flow_rate": 1.144e-3, "pressure_drop": 1.92e6}
+    assert "Figs. 7-8 and 11" in seed.hydraulic_source and seed.soft_damping == 22.0
+    hydraulic = sa.dampers.Hydraulic()
+    assert {name: getattr(hydraulic, name) for name in seed.hydraulic} == seed.hydraulic
+    assert sa.dampers.Linear().coefficient == sa.dampers.TwoState().c_max == seed.damping
+    for settings in (SeedSettings(), RideSettings(), HysteresisSettings(), TimingSettings()):
+        assert (settings.c_min, settings.c_max) == (22.0, 2200.0), type(settings).__name__
+    assert load("megane").hydraulic is None and load("megane").soft_damping is None
+
+
+def test_a_parameter_set_value_in_another_unit_is_refused(monkeypatch):
+    import importlib
+
+    sets = importlib.import_module("semiactive.parameter_sets")  # the module, not the function
+    text = (sets.resources.files(sets.__package__) / "goszczak2020.toml").read_text()
+    bad = text.replace('rod_diameter = { value = 0.012, unit = "m" }',
+                       'rod_diameter = { value = 12.0, unit = "mm" }')
+    assert bad != text
+    monkeypatch.setattr(sets.tomllib, "loads", lambda _, original=sets.tomllib.loads:
+                        original(bad))
+    with pytest.raises(sa.ParameterError, match=r"\[hydraulic\]: `rod_diameter` is given in "
+                       r"'mm'; write it in 'm'"):
+        load("goszczak2020")
+
+
 def test_parameter_sets_listed_with_sources():
     sets = sa.parameter_sets()
     assert set(sets) == {"goszczak2020", "megane", "matlab_active"}

@@ -119,8 +119,18 @@ def components(kind: str | None = None) -> list[Component]:
                           for f in dataclasses.fields(chosen.car)]
             parameters.append(Parameter("damping", chosen.damping, "N s/m",
                                         "nominal passive damper coefficient"))
+            if chosen.soft_damping is not None:
+                parameters.append(Parameter("soft_damping", chosen.soft_damping, "N s/m",
+                                            "soft level of its two-state damper"))
+            hydraulic = documented_fields(dampers.Hydraulic)
+            for field, value in (chosen.hydraulic or {}).items():
+                unit, meaning = hydraulic[field]
+                parameters.append(Parameter(f"hydraulic.{field}", value, unit,
+                                            f"its hydraulic damper's {meaning}"))
+            source = chosen.reference + (f"; hydraulic damper: {chosen.hydraulic_source}"
+                                          if chosen.hydraulic_source else "")
             out.append(Component("parameter-sets", name, chosen.title, tuple(parameters),
-                                 chosen.reference))
+                                 source))
     for each in _MODULES:
         if kind in (None, each):
             out += [Component(each, cls.__name__, _summary(cls), _parameters(cls),

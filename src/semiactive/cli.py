@@ -61,7 +61,7 @@ class Range(NamedTuple):
 
 PAPER_RANGES = {
     "--c-min": Range(0.0, math.inf, "N s/m", "a damping coefficient, at most the seed's "
-                     "c_max", "22"),
+                     "c_max", "0"),
     "--dt": Range(1e-5, 1e-3, "s", "finer steps make a million or more steps per run, "
                   "coarser ones no longer resolve the switching law and the 15.5 Hz wheel hop",
                   "0.0005"),
@@ -169,7 +169,9 @@ def claim_folder(command: str, args) -> _output.Claim:
 def _paper(args) -> int:
     command = "paper"
     for option, rule in PAPER_RANGES.items():
-        check_range(command, option, getattr(args, option[2:].replace("-", "_")), rule)
+        value = getattr(args, option[2:].replace("-", "_"))
+        if value is not None:  # None: the study's default
+            check_range(command, option, value, rule)
     if args.profile is not None:
         check_readable_file(command, "--profile", args.profile)
     _output.check_folder(f"{command}: `--out`", args.out)  # before the heavy imports
@@ -182,8 +184,8 @@ def _paper(args) -> int:
 
     scenario = SeedScenario(
         "The seed study reproduced",
-        build(command, SeedSettings, {"c_min": "--c-min", "dt": "--dt"}, c_min=args.c_min,
-              dt=args.dt),
+        build(command, SeedSettings, {"c_min": "--c-min", "dt": "--dt"}, dt=args.dt,
+              **({} if args.c_min is None else {"c_min": args.c_min})),
         build(command, HydraulicSettings, {"valve_time_constant": "--valve-time"},
               valve_time_constant=args.valve_time),
         build(command, RideSettings, {}, profile=args.profile,
@@ -371,9 +373,10 @@ def parser() -> argparse.ArgumentParser:
     paper.add_argument("--out", default="results/paper",
                        help="output folder: new, empty, or an earlier run's (its files are "
                             "replaced)")
-    paper.add_argument("--c-min", type=float, default=22.0,
+    paper.add_argument("--c-min", type=float, default=None,
                        help="soft damping of the semi-active damper, the seed's 'almost zero' "
-                            "[N s/m] (default 22 = 1 %% of 2200)")
+                            "[N s/m] (default: the goszczak2020 parameter set's soft_damping, "
+                            "1 %% of its damper; `semiactive list parameter-sets`)")
     paper.add_argument("--dt", type=float, default=5e-4,
                        help="simulation step [s], 1e-5 to 1e-3, dividing 5 s (default 0.0005)")
     paper.add_argument("--valve-time", type=float, default=0.005,

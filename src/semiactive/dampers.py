@@ -30,12 +30,19 @@ import numpy as np
 
 from . import hydraulics
 from .chambers import ChamberModel
+from .parameter_sets import hydraulic_values, load
 from ._validation import check_choice, check_fields
 from .exceptions import ParameterError
 
 __all__ = ["Damper", "Linear", "TwoState", "Continuous", "Active", "Hydraulic"]
 
 _NO_TABLE = np.zeros((2, 2))
+SEED_DAMPING = load("goszczak2020").damping
+"""The seed's passive damper coefficient, the default of the firm levels (parameter set
+goszczak2020, ``[damper]``) [N s/m]."""
+SEED_HYDRAULIC = hydraulic_values("goszczak2020")
+"""The seed's hydraulic damper, the defaults of ``Hydraulic`` (parameter set goszczak2020,
+``[hydraulic]``) [SI]."""
 
 
 @numba.njit(inline="always")
@@ -136,10 +143,10 @@ def _linear_target(demand, q):
 class Linear(Damper):
     """Passive linear viscous damper.
 
-    coefficient : float - damping coefficient c1 [N s/m]
+    coefficient : float - damping coefficient c1; default the seed's passive damper [N s/m]
     """
 
-    coefficient: float = 2200.0
+    coefficient: float = SEED_DAMPING
 
     batch_fields: ClassVar[tuple[str, ...]] = ("coefficient",)
     range_fields: ClassVar[tuple[str, ...]] = ("coefficient",)
@@ -166,13 +173,14 @@ class TwoState(Damper):
     above 0.5 selects the firm one.
 
     c_min : float - coefficient when the demand is 0 (soft) [N s/m]
-    c_max : float - coefficient when the demand is 1 (firm) [N s/m]
+    c_max : float - coefficient when the demand is 1 (firm); default the seed's passive damper
+        [N s/m]
     time_constant : float - first-order lag of the realised coefficient behind the demanded one,
         tau dc/dt = c_demanded - c; 0 switches instantly [s]
     """
 
     c_min: float = 0.0
-    c_max: float = 2200.0
+    c_max: float = SEED_DAMPING
     time_constant: float = 0.0
 
     citation: ClassVar[str] = ("Goszczak et al. 2020, doi:10.21595/jve.2020.20578 (its ideal "
@@ -297,7 +305,9 @@ def _hydraulic_out_of_range(velocity, q):
 @dataclass(frozen=True)
 class Hydraulic(Damper):
     """The seed's hydraulic damper: an actuator pushing its swept flow through a damping valve
-    with a controllable bypass valve in parallel (Goszczak et al. 2020, Figs. 7-8 and 11).
+    with a controllable bypass valve in parallel (Goszczak et al. 2020, Figs. 7-8 and 11). The
+    geometry and valve default to the seed's, from the goszczak2020 parameter set's
+    ``[hydraulic]`` (``SEED_HYDRAULIC``).
 
     piston_diameter : float - piston diameter D [m]
     rod_diameter : float - rod diameter d, smaller than D; active area pi/4 (D^2 - d^2) [m]
@@ -325,10 +335,10 @@ class Hydraulic(Damper):
     0 (soft) commands k = 1; ``Passive`` keeps the bypass closed (the classical damper).
     """
 
-    piston_diameter: float = 0.040
-    rod_diameter: float = 0.012
-    flow_rate: float = 1.144e-3
-    pressure_drop: float = 1.92e6
+    piston_diameter: float = SEED_HYDRAULIC["piston_diameter"]
+    rod_diameter: float = SEED_HYDRAULIC["rod_diameter"]
+    flow_rate: float = SEED_HYDRAULIC["flow_rate"]
+    pressure_drop: float = SEED_HYDRAULIC["pressure_drop"]
     density: float = hydraulics.DAMPER_OIL_DENSITY
     kinematic_viscosity: float = hydraulics.DAMPER_OIL_KINEMATIC_VISCOSITY
     max_flow_coefficient: float = hydraulics.MAX_FLOW_COEFFICIENT
@@ -383,7 +393,8 @@ class Hydraulic(Damper):
             raise ParameterError(
                 f"Hydraulic: `rod_diameter`={rod.flat[i].item()!r} m is not smaller than "
                 f"`piston_diameter`={piston.flat[i].item()!r} m: the annulus would be empty; "
-                "give a rod thinner than the piston (the seed: 0.012 m in 0.040 m)")
+                "give a rod thinner than the piston (the seed: "
+                f"{SEED_HYDRAULIC['rod_diameter']:g} m in {SEED_HYDRAULIC['piston_diameter']:g} m)")
 
     def _fluid(self):
         return (self.density, self.kinematic_viscosity, self.max_flow_coefficient,

@@ -1,8 +1,25 @@
-"""Plotting helpers (matplotlib); compute functions never plot, these never compute physics."""
+"""Plotting helpers (matplotlib) and the one convention of every report figure.
+
+Compute functions never plot, these never compute physics. A report figure is a function
+``fig_<name>(computed results..., path) -> path`` in ``report/<part>_figures.py`` (or its
+section module): it draws what a study returned, names every axis with its unit, saves one PNG
+with ``save_figure`` and returns its path, which ``report.html.page`` embeds. The passive
+damper is drawn in ``PASSIVE`` grey with ``passive_label``, the seed's law in ``SEMI`` red.
+"""
 
 from __future__ import annotations
 
 from .signals import SIGNALS
+
+PASSIVE = {"color": "0.35", "lw": 1.0}
+"""Line style of the passive damper in every figure."""
+SEMI = {"color": "tab:red", "lw": 1.0}
+"""Line style of the seed's law in every figure."""
+
+
+def passive_label(coefficient: float) -> str:
+    """Legend of the passive damper of ``coefficient`` [N s/m]."""
+    return f"passive (c = {coefficient:g} N s/m)"
 
 
 def plot_signals(result, names, case=0, ax=None):

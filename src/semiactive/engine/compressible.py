@@ -44,7 +44,6 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..exceptions import SimulationError
 from ..hydraulics import (

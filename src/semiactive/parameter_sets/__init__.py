@@ -1,4 +1,11 @@
-"""Cited parameter sets of quarter cars, one TOML file each (values with units and source)."""
+"""Cited parameter sets of quarter cars, one TOML file each (values with units and source).
+
+A file holds ``title``, ``source``, ``doi``, the car (``[car]``), its nominal passive damper
+(``[damper]``) and, where the source gives them, the soft level of its two-state damper
+(``[semi_active]``) and its hydraulic damper (``[hydraulic]``, the geometry and valve of
+``dampers.Hydraulic``, with its own ``source``). Every value is ``{ value = ..., unit = ... }``
+in the unit listed here, so a value in another unit is refused, not converted.
+"""
 
 from __future__ import annotations
 
@@ -13,6 +20,10 @@ from ..vehicle import QuarterCar
 _CAR_UNITS = {"sprung_mass": "kg", "unsprung_mass": "kg", "spring_stiffness": "N/m",
               "tyre_stiffness": "N/m", "tyre_damping": "N s/m"}
 _DAMPER_UNITS = {"coefficient": "N s/m"}
+_SEMI_ACTIVE_UNITS = {"soft_damping": "N s/m"}
+HYDRAULIC_UNITS = {"piston_diameter": "m", "rod_diameter": "m", "flow_rate": "m^3/s",
+                   "pressure_drop": "Pa"}
+"""The fields of ``dampers.Hydraulic`` a parameter set's ``[hydraulic]`` gives, with units."""
 
 
 @dataclass(frozen=True)
@@ -24,7 +35,13 @@ class ParameterSet:
     source : str - bibliographic source of the values
     doi : str - DOI of the source ("" when it has none)
     car : QuarterCar - the vehicle
-    damping : float - nominal passive damper coefficient [N s/m]
+    damping : float - nominal passive damper coefficient, the firm level of its semi-active
+        damper [N s/m]
+    soft_damping : float or None - soft level of its two-state damper; None when the source
+        gives none [N s/m]
+    hydraulic : dict or None - its hydraulic damper, ``dampers.Hydraulic`` field -> value
+        (``HYDRAULIC_UNITS``); None when the source gives none [SI]
+    hydraulic_source : str - where the hydraulic values come from [-]
     """
 
     name: str
@@ -33,6 +50,9 @@ class ParameterSet:
     doi: str
     car: QuarterCar
     damping: float
+    soft_damping: float | None = None
+    hydraulic: dict | None = None
+    hydraulic_source: str = ""
 
     @property
     def reference(self) -> str:
@@ -45,10 +65,12 @@ def _names() -> list[str]:
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
 
 
-def _values(section: dict, units: dict, where: str) -> dict:
-    check_keys(where, section, units)
+def _values(section: dict, units: dict, where: str, keep=()) -> dict:
+    check_keys(where, section, [*units, *keep])
     values = {}
     for key, entry in section.items():
+        if key in keep:
+            continue
         if not isinstance(entry, dict) or set(entry) != {"value", "unit"}:
             raise ParameterError(f"{where}: `{key}` must be {{ value = ..., unit = ... }}")
         if entry["unit"] != units[key]:
@@ -58,20 +80,43 @@ def _values(section: dict, units: dict, where: str) -> dict:
     return values
 
 
-def load(name: str) -> ParameterSet:
-    """Read the parameter set ``name`` (see ``parameter_sets()`` for the names)."""
+def _read(name: str) -> dict:
+    """The TOML tables of the parameter set ``name``, checked against the layout."""
     check_choice("parameter_set", "name", name, _names())
     where = f"parameter set {name!r}"
     data = tomllib.loads(resources.files(__package__).joinpath(f"{name}.toml").read_text())
-    check_keys(where, data, ["title", "source", "doi", "car", "damper"])
+    check_keys(where, data, ["title", "source", "doi", "car", "damper", "semi_active",
+                             "hydraulic"])
     for section in ("title", "source", "car", "damper"):
         if section not in data:
             raise ParameterError(f"{where}: the file has no `{section}`; add it (see "
                                  "goszczak2020.toml for the layout)")
+    return data
+
+
+def hydraulic_values(name: str) -> dict:
+    """The ``[hydraulic]`` values of the parameter set ``name`` (``HYDRAULIC_UNITS``), without
+    building its car: what ``dampers.Hydraulic`` takes its defaults from [SI]."""
+    section = _read(name).get("hydraulic")
+    if section is None:
+        raise ParameterError(f"parameter set {name!r} has no [hydraulic] damper; choose one "
+                             "that has (goszczak2020)")
+    return _values(section, HYDRAULIC_UNITS, f"parameter set {name!r} [hydraulic]",
+                   keep=("source",))
+
+
+def load(name: str) -> ParameterSet:
+    """Read the parameter set ``name`` (see ``parameter_sets()`` for the names)."""
+    data = _read(name)
+    where = f"parameter set {name!r}"
     car = QuarterCar(**_values(data["car"], _CAR_UNITS, where + " [car]"))
     damping = _values(data["damper"], _DAMPER_UNITS, where + " [damper]")["coefficient"]
+    soft = (_values(data["semi_active"], _SEMI_ACTIVE_UNITS, where + " [semi_active]")
+            ["soft_damping"] if "semi_active" in data else None)
+    hydraulic = hydraulic_values(name) if "hydraulic" in data else None
     return ParameterSet(name, data["title"], data["source"], data.get("doi", ""), car,
-                        float(damping))
+                        float(damping), None if soft is None else float(soft), hydraulic,
+                        data.get("hydraulic", {}).get("source", ""))
 
 
 def parameter_set(name: str) -> QuarterCar:

@@ -16,10 +16,10 @@ import pathlib
 
 from .. import __version__
 from ..studies import compare
-from ..studies import compare_figures as figures
 from ..studies import frequency as freq
 from ..studies.compare import KMH, TABLE_METRICS
 from ..studies.compare_hysteresis import BRANCHES
+from . import compare_figures as figures
 from . import html, jsonable
 from .provenance import provenance_part
 

@@ -12,11 +12,16 @@ import numpy as np  # noqa: E402
 from ..plotting import save_figure as _save  # noqa: E402
 from ..studies import goszczak2020 as seed  # noqa: E402
 
-LINEAR = {"color": "0.35", "lw": 1.0, "label": "linear damper (2194.7 N s/m)"}
+LINEAR = {"color": "0.35", "lw": 1.0}
 DEFAULT = {"color": "tab:orange", "lw": 1.0, "label": "hydraulic, CFL 1000 (Amesim default)"}
 LAMINAR = {"color": "tab:blue", "lw": 1.0, "ls": "--", "label": "hydraulic, CFL 1e6"}
 SEMI = {"color": "tab:red", "lw": 1.0}
 CFL_COLORS = ("tab:purple", "tab:orange", "tab:green", "tab:cyan", "tab:blue", "tab:brown")
+
+
+def _linear(coefficient):
+    """The linear damper's style and label, for ``coefficient`` [N s/m]."""
+    return {**LINEAR, "label": f"linear damper ({coefficient:.1f} N s/m)"}
 
 
 def cfl_label(value):
@@ -32,7 +37,8 @@ def fig_force_velocity(curves, path):
     ratio to the linear damper for both sizing rules."""
     v = curves["velocity"]
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2))
-    a.plot(v, curves["linear_force"], color="k", lw=2.2, alpha=0.35, label="linear 2194.7 N s/m")
+    a.plot(v, curves["linear_force"], color="k", lw=2.2, alpha=0.35,
+           label=f"linear {curves['linear_coefficient']:.1f} N s/m")
     numbers = list(curves["critical_flow_numbers"])
     for color, number in zip(CFL_COLORS, numbers):
         j = numbers.index(number)
@@ -43,7 +49,9 @@ def fig_force_velocity(curves, path):
                    lw=1.1)
     b.plot([], [], color="k", ls="-", label="consistent sizing")
     b.plot([], [], color="k", ls="--", label="turbulent sizing")
-    a.plot([1.0], [2195.6], "ko", ms=5, label="seed's point (1 m/s, 2196 N)")
+    point = curves["rows"][0]  # the characteristic point (Q_c / A, A dp_c) of every row
+    a.plot([point["speed"]], [point["force"]], "ko", ms=5,
+           label=f"seed's point ({point['speed']:.2f} m/s, {point['force']:.0f} N)")
     a.set_xlabel("suspension speed [m/s]")
     a.set_ylabel("damper force [N]")
     a.set_title("a) consistent sizing (1e2, 1000 and 1e4 overlap)")
@@ -67,7 +75,8 @@ def fig_passive_response(passive, path):
         for row, signal, unit in ((0, "body_displacement", "m"),
                                   (1, "body_acceleration", "m/s^2")):
             ax = axes[row, col]
-            for name, style in (("linear", LINEAR), ("default", DEFAULT),
+            for name, style in (("linear", _linear(passive["linear_coefficient"])),
+                                ("default", DEFAULT),
                                 ("laminar", LAMINAR)):
                 ax.plot(runs[name].time, runs[name][signal][0], **style)
             ax.set_ylabel(f"{signal.replace('_', ' ')} [{unit}]")
@@ -104,15 +113,16 @@ def fig_bypass(bypass, path):
     return _save(fig, path)
 
 
-def fig_semi_active(valve, time_constant, path):
+def fig_semi_active(valve, time_constant, linear_coefficient, path):
     """Seed Fig. 14 with the hydraulic damper: body displacement and acceleration, passive
-    (linear) vs the bypass switched by the seed's law with a valve of ``time_constant`` [s]."""
+    (linear, ``linear_coefficient`` [N s/m]) vs the bypass switched by the seed's law with a
+    valve of ``time_constant`` [s]."""
     passive, semi = valve["passive_chirp"], valve["semi_chirp"]
     i = int(np.flatnonzero(valve["time_constants"] == time_constant)[0])
     fig, (a, b) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
     for ax, signal, label in ((a, "body_displacement", "a) body displacement [m]"),
                               (b, "body_acceleration", "b) body acceleration [m/s^2]")):
-        ax.plot(passive.time, passive[signal][0], **LINEAR)
+        ax.plot(passive.time, passive[signal][0], **_linear(linear_coefficient))
         ax.plot(semi.time, semi[signal][i], **SEMI,
                 label=f"hydraulic semi-active, CFL 1e6, valve {1e3 * time_constant:g} ms")
         ax.set_ylabel(label)

@@ -128,7 +128,8 @@ def _trap_text(out):
         html.paragraph(
             "This works only if the orifice is re-sized with the full law at the new CFL "
             "('consistent' sizing). Sizing it with the turbulent formula A_o = Q_c / (Cq_max "
-            "sqrt(2 dp_c / rho)) keeps the 5.6 mm orifice, which at CFL 1e6 is laminar and "
+            f"sqrt(2 dp_c / rho)) keeps the {1e3 * turbulent['orifice_diameter']:.1f} mm "
+            "orifice, which at CFL 1e6 is laminar and "
             f"{turbulent['ratio_at_1']:.0f} times too stiff ({turbulent['ratio_at_0.1']:.1f} "
             f"at 0.1 m/s, {turbulent['ratio_at_2']:.1f} at 2 m/s, with 20 cSt oil; the factor "
             f"is proportional to the viscosity: {stiff[0][1]:.0f} at 10 cSt, "
@@ -158,7 +159,8 @@ def _curve_table(curves):
 
 
 def _passive_table(passive):
-    names = {"linear": "linear 2194.7 N s/m", "default": "hydraulic CFL 1000",
+    names = {"linear": f"linear {passive['linear_coefficient']:.1f} N s/m",
+             "default": "hydraulic CFL 1000",
              "laminar": "hydraulic CFL 1e6", "laminar_turbulent_sizing":
              "hydraulic CFL 1e6, turbulent sizing"}
     header = ["input", "damper", "RMS a [m/s^2]", "change", "peak a [m/s^2]", "change",
@@ -353,7 +355,8 @@ def build(out_dir: pathlib.Path, settings: seed.SeedSettings | None = None,
         "curves": fig_force_velocity(result["curves"], out / "hyd_force_velocity.png"),
         "passive": fig_passive_response(result["passive"], out / "hyd_fig09_fig10_passive.png"),
         "bypass": fig_bypass(result["bypass"], out / "hyd_fig12_bypass.png"),
-        "fig14": fig_semi_active(valve, tau, out / "hyd_fig14_body_response.png"),
+        "fig14": fig_semi_active(valve, tau, result["curves"]["linear_coefficient"],
+                                 out / "hyd_fig14_body_response.png"),
         "fig15": fig_control_system(valve, tau, (6.0, 8.0), out / "hyd_fig15_control.png"),
         "valve": fig_valve_time(valve, result["switching"], out / "hyd_valve_time.png"),
     }
@@ -366,6 +369,7 @@ def build(out_dir: pathlib.Path, settings: seed.SeedSettings | None = None,
 
 def _parts(result, hydraulic, rel, elapsed):
     valve, hyd = result["valve"], result["hydraulic_settings"]
+    linear = result["curves"]["linear_coefficient"]
     tau = hydraulic.valve_time_constant
     claim = valve["claim"]["verdict"]
     ideal = valve["ideal_verdict"]
@@ -388,12 +392,13 @@ def _parts(result, hydraulic, rel, elapsed):
         html.verdict(
             "The seed's diagnosis holds in this model: Amesim's default critical flow number "
             "makes its valve a quadratic damper, "
-            "not the 2200 N s/m one it was sized to be; raising it to 1e6 makes it linear "
+            f"not the {linear:.1f} N s/m one it was sized to be; raising it to 1e6 makes it "
+            "linear "
             f"within {100 * linear_row['max_deviation']:.2f} % "
             "up to 2 m/s, provided the orifice is re-sized with the full law.", True),
         *_trap_text(result),
         html.figure(rel["curves"], "Force-velocity curves of the seed's damper (bypass closed) "
-                    "for critical flow numbers 1e2 to 1e6 against the linear 2194.7 N s/m "
+                    f"for critical flow numbers 1e2 to 1e6 against the linear {linear:.1f} N s/m "
                     "damper, and their ratio to it for both sizing rules (log scale)."),
         _curve_table(result["curves"]),
         html.figure(rel["passive"], "Seed Figs. 9 and 10: the passive car with the linear "
@@ -429,7 +434,8 @@ def _parts(result, hydraulic, rel, elapsed):
             f"{hyd['jerk_dt']:g} s, where the peak jerk is converged within about 2 % (the "
             "accelerations at the two steps agree within "
             f"{100 * valve['coarse_fine_acceleration_difference']:.1f} %). The linear "
-            "reference is 2194.7 N s/m, the seed's 2200 rounded from A^2 dp_c / Q_c. "
+            f"reference is {linear:.1f} N s/m, A^2 dp_c / Q_c, which the seed rounds to "
+            f"{result['settings']['c_max']:g}. "
             f"Computed in {elapsed:.1f} s."),
     ]
     return parts

@@ -7,54 +7,16 @@ import pathlib
 import time
 from dataclasses import asdict
 
-import numpy as np
-
-from .. import __version__, control, dampers
+from .. import __version__
 from ..progress import Progress
-from ..simulate import simulate
 from ..studies import compare
 from ..studies import goszczak2020 as study
-from ..studies import goszczak2020_figures as figures
 from ..studies.hydraulic_seed import HydraulicSettings
 from ..studies.ride import RideSettings
 from ..vehicle import gamt
 from . import compare_section, html, hydraulic_section, ride_section
+from . import seed_figures as figures
 from .provenance import provenance_part
-
-SENSITIVITY_FRACTIONS = (0.0, 0.01, 0.05, 0.1, 0.25)
-"""Soft damping as fractions of c_max for the c_min sensitivity table [-]."""
-
-
-def _c_min_sensitivity(cases, settings):
-    """Whole-record and top-band peak acceleration change vs the soft damping (one batch)."""
-    c_min = np.array(SENSITIVITY_FRACTIONS) * settings.c_max
-    semi = simulate(cases["car"], dampers.TwoState(c_min=c_min, c_max=settings.c_max),
-                    control.SignSwitching(), cases["chirp"], dt=settings.dt,
-                    signals=["body_acceleration", "body_displacement"])
-    passive = cases["passive_chirp"]
-    rows = []
-    for i, value in enumerate(c_min):
-        one = semi.case(i)
-        table = study.band_table(passive, one, cases["chirp"], settings.band_width)
-        rows.append({"c_min": float(value),
-                     "whole_record_peak_change_percent":
-                         table[0]["body_acceleration_peak_change_percent"],
-                     "whole_record_rms_change_percent":
-                         table[0]["body_acceleration_rms_change_percent"],
-                     "top_band_peak_change_percent":
-                         table[-1]["body_acceleration_peak_change_percent"]})
-    return rows
-
-
-def _step_metrics(passive, semi):
-    out = {}
-    for name, result in (("passive", passive), ("semi_active", semi)):
-        out[name] = {"body_acceleration_peak": float(result.summary["body_acceleration_peak"][0]),
-                     "body_acceleration_rms": float(result.summary["body_acceleration_rms"][0]),
-                     "body_displacement_peak": float(result.summary["body_displacement_peak"][0]),
-                     "body_jerk_peak": float(result.summary["body_jerk_peak"][0])}
-    return out
-
 
 def _fmt(value, digits=3):
     return f"{value:.{digits}g}"
@@ -122,11 +84,11 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
     start = time.perf_counter()
     with progress.stage("ideal dampers: chirp, step and sine"):
         cases, paths = _ideal_runs(settings, out)
-        sensitivity = _c_min_sensitivity(cases, settings)
+        sensitivity = study.c_min_sensitivity(cases, settings)
     passive, semi, car = cases["passive_chirp"], cases["semi_chirp"], cases["car"]
     rows = study.band_table(passive, semi, cases["chirp"], settings.band_width)
     verdict = study.claim_verdict(rows)
-    step = _step_metrics(cases["passive_step"], cases["semi_step"])
+    step = study.step_metrics(cases["passive_step"], cases["semi_step"])
     with progress.stage("hydraulic damper"):
         hydraulic_parts, hydraulic_metrics = hydraulic_section.build(out, settings, hydraulic)
     with progress.stage("ride on ISO 8608 roads"):
@@ -173,11 +135,12 @@ def _ideal_runs(settings, out):
                                                  out / "fig05_switching_periods.png"),
         "fig06": figures.fig06_inputs(cases["chirp"], cases["step"], passive.time,
                                       cases["passive_step"].time, out / "fig06_inputs.png"),
-        "fig09": figures.fig09_passive_response(passive, cases["passive_step"],
+        "fig09": figures.fig09_passive_response(passive, cases["passive_step"], settings.c_max,
                                                 out / "fig09_passive_response.png"),
-        "fig14": figures.fig14_body_response(passive, semi, out / "fig14_body_response.png"),
+        "fig14": figures.fig14_body_response(passive, semi, settings.c_max,
+                                             out / "fig14_body_response.png"),
         "fig15": figures.fig15_control_system(semi, (6.0, 8.0), out / "fig15_control_system.png"),
-        "claim": figures.fig_claim_by_frequency(passive, semi, cases["chirp"],
+        "claim": figures.fig_claim_by_frequency(passive, semi, cases["chirp"], settings.c_max,
                                                 out / "claim_by_frequency.png"),
     }
     return cases, paths
@@ -203,7 +166,8 @@ def _ideal_parts(metrics, settings, paths):
             "Goszczak et al., 'The study of damping control in semi-active car suspension', "
             "J. Vibroengineering 22(4), 2020, rebuilt with semiactive "
             f"{metrics['semiactive_version']}. Part 1 uses ideal dampers: a linear "
-            "2200 N s/m damper (passive) and a two-state damper switched by the seed's law "
+            f"{settings.c_max:g} N s/m damper (passive) and a two-state damper switched by the "
+            "seed's law "
             "(semi-active). Part 2 replaces them by the seed's hydraulic actuator with its "
             "damping valve and controllable bypass valve. Part 3 judges comfort and road "
             "holding on ISO 8608 roads with ISO 2631-1 weighting (the seed's Figs. 1-2 and its "

@@ -1,9 +1,7 @@
 """Report section "Ride comfort and road holding on roads" (the seed's Figs. 1-2, its law on
-random and measured roads, frequency responses): ``build(out_dir, settings)`` runs the studies,
-draws the figures (PNG, names prefixed ``ride_``) and returns (HTML parts, metrics).
-
-The figure functions draw computed results and never compute physics; the studies live in
-``semiactive.studies.ride`` and ``semiactive.studies.frequency``.
+random and measured roads, frequency responses): ``build(out_dir, settings)`` runs
+``studies.ride_study.run_ride_study``, draws its figures (``report.ride_figures``, PNG, names
+prefixed ``ride_``) and returns (HTML parts, metrics); it formats what the study returned.
 """
 
 from __future__ import annotations
@@ -12,175 +10,18 @@ import math
 import pathlib
 import time
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 
 from .. import indicators
-from ..plotting import save_figure
 from ..studies import frequency as freq
 from ..studies import ride
 from ..studies.ride import KMH, RideSettings
+from ..studies.ride_study import run_ride_study
 from ..vehicle import undamped_natural_frequencies
 from . import html, jsonable
+from . import ride_figures as figures
 
 __all__ = ["RideSettings", "build"]
-
-SPEED_COLOURS = ("tab:blue", "tab:green", "tab:orange", "tab:red", "tab:purple", "tab:brown")
-PASSIVE = {"color": "0.35", "lw": 1.0}
-SEMI = {"color": "tab:red", "lw": 1.0}
-LABELLED_GAMT = (0.05, 0.1, 0.2, 0.3, 0.5, 1.0)
-
-
-def _colour(i):
-    return SPEED_COLOURS[i % len(SPEED_COLOURS)]
-
-
-# --- figures -------------------------------------------------------------------------------------
-
-
-def fig_wp_vs_gamt(sweep, findings, gamt_c_max, path):
-    """Seed Fig. 2: WP1 and WP2 against GAMT per speed, and the ranges where they agree."""
-    wp1, wp2 = sweep.wp()
-    fig, (a, b, c) = plt.subplots(3, 1, figsize=(8, 8.2), sharex=True,
-                                  gridspec_kw={"height_ratios": [3, 3, 1.6]})
-    for s, speed in enumerate(sweep.speeds):
-        label = f"{speed / KMH:.0f} km/h"
-        a.plot(sweep.gamt, wp1[s], "o-", ms=2.5, color=_colour(s), label=label)
-        b.plot(sweep.gamt, wp2[s], "o-", ms=2.5, color=_colour(s), label=label)
-    a.set_ylabel("WP1 = 1 / a_w [s^2/m]\n(comfort)")
-    b.set_ylabel("WP2 = F_stat / sigma(F_dyn) [-]\n(road holding)")
-    for ax in (a, b):
-        ax.axvline(gamt_c_max, color="k", ls="--", lw=0.8)
-        ax.grid(alpha=0.3)
-    a.text(gamt_c_max, a.get_ylim()[1], " c = 2200 N s/m", va="top", fontsize="small")
-    a.legend(fontsize="small", title="speed", title_fontsize="small")
-    rows = [("seed [5]", [ride.SEED_CONSISTENT_RISE], [ride.SEED_CONSISTENT_FALL], [])]
-    rows += [(f"{r['speed_kmh']:.0f} km/h", r["rise_together"], r["fall_together"],
-              r["conflict"]) for r in findings]
-    for y, (name, rise, fall, conflict) in enumerate(reversed(rows)):
-        for ranges, colour in ((rise, "tab:green"), (fall, "tab:red"), (conflict, "0.75")):
-            for low, high in ranges:
-                c.barh(y, high - low, left=low, height=0.6, color=colour,
-                       hatch="//" if name.startswith("seed") else None, alpha=0.6)
-    c.set_yticks(range(len(rows)), [r[0] for r in reversed(rows)], fontsize="small")
-    c.set_xlabel("relative damping GAMT = c1 / (2 m1 w01) [-]")
-    c.set_title("green: WP1 and WP2 rise together, red: fall together, grey: conflict "
-                "(hatched: the seed's claim)", fontsize="small")
-    return save_figure(fig, path)
-
-
-def fig_tradeoff(sweep, tradeoff, path):
-    """Seed Fig. 1: comfort vs road holding of the passive damper over GAMT, with the seed's
-    law as a point, one panel per speed."""
-    wp1, wp2 = sweep.wp()
-    n = len(sweep.speeds)
-    cols = 2 if n > 1 else 1
-    rows = math.ceil(n / cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(9, 3.6 * rows), squeeze=False)
-    for s, row in enumerate(tradeoff):
-        ax = axes.flat[s]
-        ax.plot(wp1[s], wp2[s], "-", color=_colour(s), lw=1.2, label="passive, GAMT 0.05-1")
-        for g in LABELLED_GAMT:
-            i = int(np.argmin(np.abs(sweep.gamt - g)))
-            ax.plot(wp1[s, i], wp2[s, i], "o", ms=3, color=_colour(s))
-            ax.annotate(f"{sweep.gamt[i]:.2f}", (wp1[s, i], wp2[s, i]), fontsize=7,
-                        textcoords="offset points", xytext=(3, 3))
-        ax.plot(row["passive_c_max_wp1"], row["passive_c_max_wp2"], "s", color="0.3",
-                label="passive c = 2200 N s/m")
-        ax.plot(row["semi_active_wp1"], row["semi_active_wp2"], "*", ms=12, color="k",
-                label="semi-active, seed law")
-        ax.set_title(f"{row['speed_kmh']:.0f} km/h", fontsize="medium")
-        ax.set_xlabel("WP1 = 1 / a_w [s^2/m] (comfort, better ->)")
-        ax.set_ylabel("WP2 [-] (road holding, better ^)")
-        ax.grid(alpha=0.3)
-        if s == 0:
-            ax.legend(fontsize="x-small", loc="lower left")
-    for ax in axes.flat[n:]:
-        ax.set_visible(False)
-    return save_figure(fig, path)
-
-
-def fig_frequency_response(responses, path):
-    """Sine gains over frequency: passive simulated vs analytic, semi-active simulated, and
-    the semi-active / passive ratio."""
-    passive, semi = responses["passive"], responses["semi_active"]
-    f = passive.frequency
-    middle = passive.amplitude.size // 2
-    fig, axes = plt.subplots(2, 2, figsize=(10, 7.2))
-    for ax, name in zip(axes.flat, freq.OUTPUTS):
-        ax.loglog(f, responses["analytic_firm"][name], "-", color="0.35",
-                  label="|H|, linear c_max (analytic)")
-        ax.loglog(f, responses["analytic_soft"][name], ":", color="0.55",
-                  label="|H|, linear c_min (analytic)")
-        ax.loglog(f, passive.gains[name][middle], "o", ms=3, mfc="none", color="0.2",
-                  label="passive, simulated")
-        ax.loglog(f, semi.gains[name][middle], "o-", ms=2.5, **SEMI,
-                  label="semi-active, seed law")
-        ax.set_title(f"{freq.OUTPUT_LABELS[name]} [{freq.GAIN_UNITS[name]}]",
-                     fontsize="medium")
-        ax.set_xlabel("road frequency [Hz]")
-        ax.grid(alpha=0.3, which="both")
-    axes.flat[0].legend(fontsize="x-small")
-    ratio_ax = axes.flat[3]
-    for name, colour in zip(freq.OUTPUTS, ("tab:blue", "tab:orange", "tab:green")):
-        ratio_ax.semilogx(f, semi.gains[name][middle] / passive.gains[name][middle], "o-",
-                          ms=2.5, color=colour, label=freq.OUTPUT_LABELS[name])
-    ratio_ax.axhline(1.0, color="k", lw=0.8)
-    ratio_ax.set_yscale("log")
-    ratio_ax.set_title("semi-active / passive gain (< 1: the seed's law is better)",
-                       fontsize="medium")
-    ratio_ax.set_xlabel("road frequency [Hz]")
-    ratio_ax.grid(alpha=0.3, which="both")
-    ratio_ax.legend(fontsize="x-small")
-    return save_figure(fig, path)
-
-
-def fig_iso_road(comparison, settings, path):
-    """The seed's law vs passive on the ISO road: change per metric and speed, and a window of
-    the body acceleration and tyre load (seed 1, the second speed)."""
-    change = comparison.change_percent()
-    names = [n for n in ride.COMPARISON_KEYS if n != "lift_off_share"]
-    fig = plt.figure(figsize=(10, 7.5))
-    grid = fig.add_gridspec(3, 1, height_ratios=[2.2, 1.4, 1.4])
-    bars = fig.add_subplot(grid[0])
-    width = 0.8 / len(comparison.speeds)
-    x = np.arange(len(names))
-    for s, speed in enumerate(comparison.speeds):
-        bars.bar(x + (s - (len(comparison.speeds) - 1) / 2) * width,
-                 [change[n][s] for n in names], width, color=_colour(s),
-                 label=f"{speed / KMH:.0f} km/h")
-    bars.axhline(0, color="k", lw=0.8)
-    bars.axhline(-20, color="k", ls="--", lw=0.8)
-    bars.set_xticks(x, [n.replace("_", " ") for n in names], fontsize="small")
-    bars.set_ylabel("semi-active vs passive [%]")
-    bars.set_title(f"ISO 8608 class {settings.road_class} road ({settings.bound}), "
-                   f"{settings.seeds} seeds x {settings.duration:g} s per speed; dashed: -20 %",
-                   fontsize="medium")
-    bars.legend(fontsize="x-small", ncol=len(comparison.speeds))
-    bars.grid(alpha=0.3, axis="y")
-    s = min(1, len(comparison.speeds) - 1)
-    t = comparison.time
-    t_window = t >= t[-1] - 2.0
-    for row, (signal, label) in enumerate((("body_acceleration", "body acceleration [m/s^2]"),
-                                           ("tyre_force", "dynamic tyre load [N]"))):
-        ax = fig.add_subplot(grid[row + 1])
-        ax.plot(t[t_window], comparison.window["passive"][signal][s][t_window], **PASSIVE,
-                label=f"passive c = {settings.c_max:g} N s/m")
-        ax.plot(t[t_window], comparison.window["semi_active"][signal][s][t_window], **SEMI,
-                label="semi-active, seed law")
-        ax.set_ylabel(label, fontsize="small")
-        ax.grid(alpha=0.3)
-        if row == 0:
-            ax.set_title(f"last 2 s at {comparison.speeds[s] / KMH:.0f} km/h, seed 1",
-                         fontsize="medium")
-            ax.legend(fontsize="x-small", loc="upper right")
-        else:
-            ax.set_xlabel("time [s]")
-    return save_figure(fig, path)
-
 
 # --- text helpers --------------------------------------------------------------------------------
 
@@ -195,34 +36,21 @@ def _ranges(ranges, digits=2):
     return ", ".join(f"{a:.{digits}f}-{b:.{digits}f}" for a, b in ranges)
 
 
+def _span(values):
+    """"low-high" of ``values`` to 2 decimals, or the one value."""
+    low, high = f"{min(values):.2f}", f"{max(values):.2f}"
+    return low if low == high else f"{low}-{high}"
+
+
+def _share(ratios):
+    """A range of ratios as "0.31-0.36 times", or "0.33 times"."""
+    return f"{_span(ratios)} times"
+
+
 def _hz(ranges):
     if not ranges:
         return "nowhere"
     return ", ".join(f"{a:.2g}-{b:.3g} Hz" if a != b else f"{a:.3g} Hz" for a, b in ranges)
-
-
-def _frequency_findings(responses, settings):
-    passive, semi = responses["passive"], responses["semi_active"]
-    middle = passive.amplitude.size // 2
-    f = passive.frequency
-    out = {"frequency": f, "amplitudes": passive.amplitude,
-           "passive_vs_analytic_max_deviation": {
-               name: float(np.max(np.abs(passive.gains[name] / responses["analytic_firm"][name]
-                                         - 1.0))) for name in freq.OUTPUTS},
-           "semi_active_amplitude_spread": semi.amplitude_spread(),
-           "passive_amplitude_spread": passive.amplitude_spread(),
-           "periods_averaged_min": int(passive.periods.min())}
-    for name in freq.OUTPUTS:
-        ratio = semi.gains[name][middle] / passive.gains[name][middle]
-        out[name] = {"gain_passive": passive.gains[name][middle],
-                     "gain_semi_active": semi.gains[name][middle], "ratio": ratio,
-                     "semi_active_better": freq.intervals(f, ratio < 1.0),
-                     "semi_active_worse": freq.intervals(f, ratio > 1.0),
-                     "best_ratio": float(ratio.min()),
-                     "best_ratio_frequency": float(f[int(np.argmin(ratio))]),
-                     "worst_ratio": float(ratio.max()),
-                     "worst_ratio_frequency": float(f[int(np.argmax(ratio))])}
-    return out
 
 
 def _claim_text(noun, verb, claim, findings, spacing):
@@ -256,6 +84,9 @@ def _sweep_parts(sweep, findings, claims, settings, car, gamt_c_max, rel, band):
                    f"{100 * r['max_seed_spread_tyre']:.1f} %")] for r in findings]
     alt = [r["rise_together_unweighted"] for r in findings]
     speeds = ", ".join(f"{r['speed_kmh']:.0f}" for r in findings)
+    best_comfort = [r["gamt_best_comfort"] for r in findings]
+    best_holding = [r["gamt_best_road_holding"] for r in findings]
+    comfort_share = [c / h for c, h in zip(best_comfort, best_holding)]
     short_of_claim = (", which still does not reach 0.25"
                       if all(a and a[0][1] < ride.SEED_CONSISTENT_RISE[1] for a in alt) else "")
     return [
@@ -264,7 +95,8 @@ def _sweep_parts(sweep, findings, claims, settings, car, gamt_c_max, rel, band):
             f"{indicators.REFERENCE_NOTE} Both are 'higher is better', as in the seed. GAMT is "
             "the seed's Eq. 1, c1 / (2 m1 w01) with w01 the lower natural frequency of the "
             f"UNDAMPED two-mass system (f01 = {f_body:.3f} Hz for the Table 1 car; not the "
-            f"body damping ratio); the passive 2200 N s/m damper has GAMT {gamt_c_max:.3f}. "
+            f"body damping ratio); the passive {settings.c_max:g} N s/m damper has GAMT "
+            f"{gamt_c_max:.3f}. "
             f"Road: ISO 8608 class {settings.road_class}, "
             f"{'geometric mean' if settings.bound == 'mean' else settings.bound + ' limit'} "
             f"level Gd(n0) = {settings.gd_n0 * 1e6:g}e-6 m^3 (n0 = 0.1 cycles/m, w = 2, "
@@ -285,9 +117,11 @@ def _sweep_parts(sweep, findings, claims, settings, car, gamt_c_max, rel, band):
                     "conflict", "max WP1 / max WP2", "seed spread a_w / tyre (max)"],
                    table_rows),
         html.paragraph(
-            "The best comfort (a_w, Wk-weighted) needs about a third of the damping the best "
-            "road holding needs, at every speed: the optimum GAMT hardly moves with speed because "
-            "the road velocity input is white and only its level changes (sqrt(Gd v)). How wide "
+            f"The best comfort (a_w, Wk-weighted) needs {_share(comfort_share)} of the damping "
+            f"the best road holding needs (GAMT {_span(best_comfort)} against "
+            f"{_span(best_holding)} over the speeds): the optimum GAMT hardly moves with speed "
+            "because the road velocity input is white and only its level changes (sqrt(Gd v)). "
+            "How wide "
             "the 'rise together' range is depends on the comfort index: with the unweighted RMS "
             "body acceleration instead of a_w (the seed does not say which [5] used), WP1 and "
             f"WP2 rise together for GAMT {'; '.join(_ranges(a) for a in alt)} at "
@@ -296,7 +130,8 @@ def _sweep_parts(sweep, findings, claims, settings, car, gamt_c_max, rel, band):
         html.paragraph(
             "The road stops at 2.83 cycles/m (wavelengths down to 0.35 m), the usual band; "
             "ISO 8608:2016 suggests going up to 10 cycles/m. The tyre load sees those short "
-            "waves directly: for the passive 2200 N s/m car the spectral integrals give a "
+            f"waves directly: for the passive {settings.c_max:g} N s/m car the spectral "
+            "integrals give a "
             "tyre-load RMS "
             + ", ".join(f"{100 * (1 - b['tyre_load_ratio_ratio']):.0f} %" for b in band)
             + " lower with the usual band than with 10 cycles/m at "
@@ -307,7 +142,7 @@ def _sweep_parts(sweep, findings, claims, settings, car, gamt_c_max, rel, band):
     ]
 
 
-def _tradeoff_parts(tradeoff, rel):
+def _tradeoff_parts(tradeoff, settings, rel, beyond, best_comfort):
     rows = []
     for r in tradeoff:
         dominates = _ranges(r["dominates"])
@@ -318,8 +153,6 @@ def _tradeoff_parts(tradeoff, rel):
                      (f"{100 * (r['semi_active_wp1'] / r['passive_c_max_wp1'] - 1):+.1f} % / "
                      f"{100 * (r['semi_active_wp2'] / r['passive_c_max_wp2'] - 1):+.1f} %"),
                      dominates, dominated])
-    beyond = all(not r["dominated_by"] for r in tradeoff)
-    best_comfort = all(r["wp2_of_passive_at_same_wp1"] is None for r in tradeoff)
     text = ("On the passive curve, comfort and road holding are in conflict only on the "
             "segment between the two optima (the Pareto front); below and above it, changing "
             "the damping improves or worsens both, so the seed's Fig. 1 holds for the front "
@@ -328,7 +161,7 @@ def _tradeoff_parts(tradeoff, rel):
         text += ("The seed's law lies outside the passive curve at every speed: it is more "
                  "comfortable than ANY passive damping (higher WP1 than the passive comfort "
                  "optimum), and no passive GAMT beats it in both indicators; it pays in road "
-                 "holding against the 2200 N s/m passive damper.")
+                 f"holding against the {settings.c_max:g} N s/m passive damper.")
     elif beyond:
         text += "No passive GAMT beats the seed's law in both indicators."
     else:
@@ -337,7 +170,8 @@ def _tradeoff_parts(tradeoff, rel):
         html.section("Seed Fig. 1: the comfort / road-holding trade-off"),
         html.verdict(text, holds=beyond),
         html.figure(rel["fig1"], "WP2 against WP1: the passive car over GAMT (labels), the "
-                    "passive 2200 N s/m damper (square) and the seed's law on a TwoState damper "
+                    f"passive {settings.c_max:g} N s/m damper (square) and the seed's law on a "
+                    "TwoState damper "
                     "(star), per speed, on the same roads."),
         html.table(["speed [km/h]", "passive WP1 [s^2/m]", "passive WP2 [-]",
                     "semi-active WP1", "semi-active WP2", "change WP1 / WP2",
@@ -361,7 +195,7 @@ def _metric_cell(name, value):
     return _g(value)
 
 
-def _comparison_parts(comparison, settings, rel):
+def _comparison_parts(comparison, settings, rel, holds):
     change = comparison.change_percent()
     header = ["speed [km/h]"]
     for name in ride.COMPARISON_KEYS:
@@ -380,10 +214,10 @@ def _comparison_parts(comparison, settings, rel):
     peak = change["body_acceleration_peak"]
     tyre = change["tyre_load_ratio"]
     travel = change["travel_rms"]
-    holds = bool(np.all(a_w < -20.0))
     text = (f"On the ISO class {settings.road_class} road the seed's law lowers a_w by "
             f"{-a_w.max():.1f}-{-a_w.min():.1f} % and VDV by {-change['vdv'].max():.1f}-"
-            f"{-change['vdv'].min():.1f} % at the four speeds, so its '>20 % comfort advance' "
+            f"{-change['vdv'].min():.1f} % at the {len(comparison.speeds)} speeds, so its "
+            "'>20 % comfort advance' "
             f"{'holds' if holds else 'does not hold'} for a_w on this synthetic road; the peak "
             f"body acceleration (the seed's measure) drops only {-peak.max():.1f}-"
             f"{-peak.min():.1f} %. The price: the dynamic tyre load rises by {tyre.min():.0f}-"
@@ -490,34 +324,25 @@ def build(out_dir: pathlib.Path, settings: RideSettings | None = None) -> tuple[
     out = pathlib.Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    car = ride.seed_car()
-    gamt_c_max = ride.gamt_of_passive(car, settings.c_max)
-    sweep = ride.run_gamt_sweep(settings, car)
-    findings = ride.sweep_findings(sweep)
-    claims = ride.seed_range_verdicts(findings)
-    comparison = ride.run_iso_comparison(settings, car)
-    tradeoff = ride.tradeoff(sweep, comparison)
-    frequency_start = time.perf_counter()
-    responses = freq.seed_law_responses(
-        car, settings.c_min, settings.c_max,
-        freq.sine_frequencies(settings.frequency_min, settings.frequency_max,
-                              settings.frequency_count),
-        settings.sine_amplitudes, settle_time=settings.settle_time, window=settings.window,
-        dt=settings.frequency_dt)
-    frequency_seconds = time.perf_counter() - frequency_start
-    found = _frequency_findings(responses, settings)
-    measured = ride.run_measured(settings, car)
-    compute_seconds = time.perf_counter() - start
-    paths = {"fig2": fig_wp_vs_gamt(sweep, findings, gamt_c_max, out / "ride_fig2_wp_vs_gamt.png"),
-             "fig1": fig_tradeoff(sweep, tradeoff, out / "ride_fig1_tradeoff.png"),
-             "freq": fig_frequency_response(responses, out / "ride_frequency_response.png"),
-             "iso": fig_iso_road(comparison, settings, out / "ride_iso_road.png")}
+    study = run_ride_study(settings)
+    paths = {"fig2": figures.fig_wp_vs_gamt(study.sweep, study.findings, study.gamt_c_max,
+                                            settings.c_max, out / "ride_fig2_wp_vs_gamt.png"),
+             "fig1": figures.fig_tradeoff(study.sweep, study.tradeoff, settings.c_max,
+                                          out / "ride_fig1_tradeoff.png"),
+             "freq": figures.fig_frequency_response(study.responses,
+                                                    out / "ride_frequency_response.png"),
+             "iso": figures.fig_iso_road(study.comparison, settings, out / "ride_iso_road.png")}
     rel = {key: pathlib.Path(path).name for key, path in paths.items()}
     elapsed = time.perf_counter() - start
-    band = ride.band_sensitivity(settings, car)
+    sweep, findings, claims = study.sweep, study.findings, study.claims
+    comparison, tradeoff, measured = study.comparison, study.tradeoff, study.measured
+    car, gamt_c_max, band, found = study.car, study.gamt_c_max, study.band, study.frequency
+    responses, compute_seconds = study.responses, study.compute_seconds
+    frequency_seconds = study.frequency_seconds
     parts = (_sweep_parts(sweep, findings, claims, settings, car, gamt_c_max, rel, band)
-             + _tradeoff_parts(tradeoff, rel)
-             + _comparison_parts(comparison, settings, rel)
+             + _tradeoff_parts(tradeoff, settings, rel, study.beyond_passive,
+                               study.more_comfortable_than_any_passive)
+             + _comparison_parts(comparison, settings, rel, study.iso_comfort_claim_holds)
              + _frequency_parts(found, responses, settings, rel, car)
              + _measured_parts(measured, settings))
     parts.append(html.paragraph(
@@ -557,7 +382,7 @@ def build(out_dir: pathlib.Path, settings: RideSettings | None = None) -> tuple[
             "duration": measured.duration, "passive": measured.passive,
             "semi_active": measured.semi_active, "change_percent": measured.change_percent(),
             "class_estimate": measured.class_estimate},
-        "files": {key: str(path) for key, path in paths.items()},
+        "files": rel,  # names in the output folder, which may move
         "compute_seconds": compute_seconds, "elapsed_seconds": elapsed,
     })
     return parts, metrics

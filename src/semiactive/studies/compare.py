@@ -13,7 +13,7 @@
 - ``run_study``: the table, the gains of every car and the seed's law near its 7.45-7.5 Hz
   jump (``studies.compare_hysteresis``).
 
-Compute only; figures are in ``studies.compare_figures``, HTML in ``report.compare_section``.
+Compute only; figures are in ``report.compare_figures``, HTML in ``report.compare_section``.
 Nothing is tuned to favour a law: the damper range is set per car from its cited passive
 coefficient, and every verdict is computed from the runs.
 """

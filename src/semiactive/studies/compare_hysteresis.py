@@ -1,7 +1,7 @@
 """The seed's law near its 7.45-7.5 Hz jump: one periodic solution or two?
 
 The seed's frequency response from rest jumps between neighbouring frequencies near 7.45-7.5 Hz
-(Table 1 car, TwoState 22 / 2200 N s/m, 10 mm sine). A jump of a nonlinear response may be the
+(Table 1 car, the seed's TwoState damper, 10 mm sine). A jump of a nonlinear response may be the
 start from rest crossing from the basin of one periodic solution into that of another while
 both exist. This module settles it:
 
@@ -22,7 +22,7 @@ A solution is "symmetric" when its mean suspension deflection is ~0, "offset" wh
 suspension settles compressed (or, its mirror, extended) on average: the law then switches
 firm mostly in one direction of travel and its mean force holds the offset against the spring.
 
-Compute only; figures and HTML are in ``studies.compare_figures`` and
+Compute only; figures and HTML are in ``report.compare_figures`` and
 ``report.compare_section``.
 """
 
@@ -40,6 +40,7 @@ from ..parameter_sets import load, parameter_sets
 from ..simulate import simulate
 from ..vehicle import QuarterCar
 from . import frequency as freq
+from .goszczak2020 import SEED
 
 STATE_SIGNALS = ("body_displacement", "body_velocity", "wheel_displacement", "wheel_velocity")
 """The state [x, vx, y, vy] a run continues from [m, m/s, m, m/s]."""
@@ -95,8 +96,8 @@ class HysteresisSettings:
     """
 
     car: str = "goszczak2020"
-    c_min: float = 22.0
-    c_max: float = 2200.0
+    c_min: float = SEED.soft_damping
+    c_max: float = SEED.damping
     amplitude: float = 0.01
     frequency_low: float = 7.0
     frequency_high: float = 8.2

@@ -276,3 +276,32 @@ def spectral_rms(car: QuarterCar, damping: float, gd_n0: float, speed: float,
             "body_acceleration_rms": rms(response["body_acceleration"]),
             "dynamic_tyre_load_ratio": rms(response["tyre_force"]) / float(car.static_tyre_load),
             "suspension_deflection_rms": rms(response["suspension_deflection"])}
+
+
+def seed_law_findings(responses: dict) -> dict:
+    """What ``seed_law_responses`` shows: the passive gains' largest deviation from the
+    analytic |H| [-], the amplitude spreads [-], the fewest road periods averaged [-], and per
+    output the gains at the middle amplitude, the semi-active / passive ratio [-], the
+    frequency ranges where the seed's law is better or worse [Hz] and its best and worst ratio
+    with their frequencies [-, Hz]."""
+    passive, semi = responses["passive"], responses["semi_active"]
+    middle = passive.amplitude.size // 2
+    f = passive.frequency
+    out = {"frequency": f, "amplitudes": passive.amplitude,
+           "passive_vs_analytic_max_deviation": {
+               name: float(np.max(np.abs(passive.gains[name] / responses["analytic_firm"][name]
+                                         - 1.0))) for name in OUTPUTS},
+           "semi_active_amplitude_spread": semi.amplitude_spread(),
+           "passive_amplitude_spread": passive.amplitude_spread(),
+           "periods_averaged_min": int(passive.periods.min())}
+    for name in OUTPUTS:
+        ratio = semi.gains[name][middle] / passive.gains[name][middle]
+        out[name] = {"gain_passive": passive.gains[name][middle],
+                     "gain_semi_active": semi.gains[name][middle], "ratio": ratio,
+                     "semi_active_better": intervals(f, ratio < 1.0),
+                     "semi_active_worse": intervals(f, ratio > 1.0),
+                     "best_ratio": float(ratio.min()),
+                     "best_ratio_frequency": float(f[int(np.argmin(ratio))]),
+                     "worst_ratio": float(ratio.max()),
+                     "worst_ratio_frequency": float(f[int(np.argmax(ratio))])}
+    return out

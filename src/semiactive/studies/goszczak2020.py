@@ -1,6 +1,6 @@
 """The seed study (Goszczak et al. 2020) with ideal dampers: its inputs, its law, its claim.
 
-Computes everything the report shows; figures live in ``goszczak2020_figures`` and the HTML in
+Computes everything the report shows; figures live in ``report.seed_figures`` and the HTML in
 ``semiactive.report``. Nothing here is tuned to make the seed's claim come out true: the
 verdict is computed from the runs.
 """
@@ -17,6 +17,9 @@ from ..exceptions import ParameterError
 from ..parameter_sets import load
 from ..simulate import simulate
 
+SEED = load("goszczak2020")
+"""The seed's cited parameter set: its car, passive damper (the firm level) and the soft level
+of its two-state damper."""
 CLAIMED_REDUCTION = 0.20
 """The seed's conclusion: 'more than 20 % advancement' in body acceleration amplitude."""
 
@@ -26,7 +29,7 @@ class SeedSettings:
     """Settings of the seed study.
 
     c_min : float - soft damping of the semi-active damper, the seed's "almost zero" [N s/m]
-    c_max : float - firm damping, the seed's 2200 [N s/m]
+    c_max : float - firm damping, the seed's passive damper [N s/m]
     dt : float - simulation step and control period [s]
     step_height : float - height of the step input (the seed does not state it) [m]
     step_time : float - time of the step [s]
@@ -35,8 +38,8 @@ class SeedSettings:
     sine_frequency : float - frequency of the sine used for the Fig. 5 illustration [Hz]
     """
 
-    c_min: float = 22.0
-    c_max: float = 2200.0
+    c_min: float = SEED.soft_damping
+    c_max: float = SEED.damping
     dt: float = 5e-4
     step_height: float = 0.1
     step_time: float = 1.0
@@ -57,7 +60,7 @@ class SeedSettings:
 def run_cases(settings: SeedSettings) -> dict:
     """Run the seed's cases: passive and semi-active on the variable sinusoid, passive on the
     step, passive on a steady sine (Fig. 5). Returns a dict of Results and the components."""
-    parameter_set = load("goszczak2020")
+    parameter_set = SEED
     car = parameter_set.car
     chirp = roads.Chirp()  # the seed's defaults: 0.1 m, 0.5 -> 2.5 Hz at 0.2 Hz/s
     step = roads.Step(height=settings.step_height, time=settings.step_time)
@@ -140,3 +143,42 @@ def per_cycle_peaks(result, chirp: roads.Chirp, signal="body_acceleration"):
 def switching_share(semi) -> float:
     """Share of time the semi-active damper is firm [-]."""
     return float(np.mean(semi["damping_demand"][0]))
+
+
+SENSITIVITY_FRACTIONS = (0.0, 0.01, 0.05, 0.1, 0.25)
+"""Soft damping as fractions of c_max for the c_min sensitivity table [-]."""
+
+
+def c_min_sensitivity(cases: dict, settings: SeedSettings) -> list[dict]:
+    """The whole-record and top-band change of the peak (and whole-record RMS) body
+    acceleration from passive for each soft damping ``SENSITIVITY_FRACTIONS`` x c_max, in
+    one batch; ``cases`` from ``run_cases`` [%]."""
+    c_min = np.array(SENSITIVITY_FRACTIONS) * settings.c_max
+    semi = simulate(cases["car"], dampers.TwoState(c_min=c_min, c_max=settings.c_max),
+                    control.SignSwitching(), cases["chirp"], dt=settings.dt,
+                    signals=["body_acceleration", "body_displacement"])
+    passive = cases["passive_chirp"]
+    rows = []
+    for i, value in enumerate(c_min):
+        one = semi.case(i)
+        table = band_table(passive, one, cases["chirp"], settings.band_width)
+        rows.append({"c_min": float(value),
+                     "whole_record_peak_change_percent":
+                         table[0]["body_acceleration_peak_change_percent"],
+                     "whole_record_rms_change_percent":
+                         table[0]["body_acceleration_rms_change_percent"],
+                     "top_band_peak_change_percent":
+                         table[-1]["body_acceleration_peak_change_percent"]})
+    return rows
+
+
+def step_metrics(passive, semi) -> dict:
+    """Peak and RMS body acceleration [m/s^2], peak displacement [m] and peak jerk [m/s^3] of
+    the passive and semi-active step runs."""
+    out = {}
+    for name, result in (("passive", passive), ("semi_active", semi)):
+        out[name] = {"body_acceleration_peak": float(result.summary["body_acceleration_peak"][0]),
+                     "body_acceleration_rms": float(result.summary["body_acceleration_rms"][0]),
+                     "body_displacement_peak": float(result.summary["body_displacement_peak"][0]),
+                     "body_jerk_peak": float(result.summary["body_jerk_peak"][0])}
+    return out

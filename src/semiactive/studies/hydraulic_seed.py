@@ -99,7 +99,7 @@ class HydraulicSettings:
 
 def seed_damper(critical_flow_number=1e6, sizing="consistent", *, max_speed=12.0,
                 **changes) -> sa.dampers.Hydraulic:
-    """The seed's hydraulic damper (piston 40 mm, rod 12 mm, Q_c 1.144e-3 m^3/s at 1.92 MPa).
+    """The seed's hydraulic damper (the goszczak2020 parameter set's ``[hydraulic]``).
 
     critical_flow_number : float - critical flow number of both valves [-]
     sizing : str - "consistent" or "turbulent" sizing of the damping orifice [-]

@@ -33,6 +33,7 @@ from ..simulate import simulate
 from ..vehicle import QuarterCar, damping_for_gamt, gamt
 from .change import percent_change
 from .frequency import intervals, runs_of_true, spectral_rms
+from .goszczak2020 import SEED
 
 KMH = 1.0 / 3.6
 """One km/h in m/s [m/s]."""
@@ -70,7 +71,7 @@ class RideSettings:
     duration : float - simulated time per road run [s]
     dt : float - step of the road runs; <= 5 ms for the Wk weighting [s]
     c_min : float - soft damping of the semi-active damper (1 % of c_max) [N s/m]
-    c_max : float - firm damping, and the passive reference damper (the seed's 2200) [N s/m]
+    c_max : float - firm damping, and the passive reference damper (the seed's) [N s/m]
     frequency_min : float - lowest road-sine frequency [Hz]
     frequency_max : float - highest road-sine frequency [Hz]
     frequency_count : int - number of log-spaced frequencies [-]
@@ -94,8 +95,8 @@ class RideSettings:
     seeds: int = 4
     duration: float = 100.0
     dt: float = 1e-3
-    c_min: float = 22.0
-    c_max: float = 2200.0
+    c_min: float = SEED.soft_damping
+    c_max: float = SEED.damping
     frequency_min: float = 0.5
     frequency_max: float = 20.0
     frequency_count: int = 40

@@ -9,6 +9,7 @@ import numpy as np
 from ... import control, iso8608
 from ..._validation import check_choice, check_number
 from ...exceptions import ParameterError
+from ..goszczak2020 import SEED
 from ..ride import KMH
 
 LAW_CLASSES: dict[str, type] = {law.__name__: law for law in control.LAWS
@@ -53,7 +54,7 @@ class TimingSettings:
     dt : float - simulation step, also the "every step" controller and the step of every jerk;
         <= 5 ms for the Wk weighting [s]
     c_min : float - soft damping of the semi-active dampers [N s/m]
-    c_max : float - firm damping, and the passive reference damper (the seed's 2200) [N s/m]
+    c_max : float - firm damping, and the passive reference damper (the seed's) [N s/m]
     laws : tuple of str - laws of the sensing and timing study (names in ``LAW_CLASSES``); on-off
         laws drive a TwoState damper, continuous ones a Continuous damper [-]
     periods : tuple of float - controller periods, whole multiples of dt [s]
@@ -81,8 +82,8 @@ class TimingSettings:
     seeds: int = 4
     duration: float = 100.0
     dt: float = 5e-4
-    c_min: float = 22.0
-    c_max: float = 2200.0
+    c_min: float = SEED.soft_damping
+    c_max: float = SEED.damping
     laws: tuple = tuple(LAW_CLASSES)
     periods: tuple = (1e-3, 5e-3, 10e-3, 25e-3)
     delay_periods: int = 1

@@ -8,11 +8,18 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from ..plotting import PASSIVE as _PASSIVE  # noqa: E402
+from ..plotting import SEMI as _SEMI  # noqa: E402
+from ..plotting import passive_label  # noqa: E402
 from ..plotting import save_figure as _save  # noqa: E402
-from .goszczak2020 import CLAIMED_REDUCTION, per_cycle_peaks  # noqa: E402
+from ..studies.goszczak2020 import CLAIMED_REDUCTION, per_cycle_peaks  # noqa: E402
 
-PASSIVE = dict(color="0.35", lw=1.0, label="passive (c = 2200 N s/m)")
-SEMI = dict(color="tab:red", lw=1.0, label="semi-active (seed law)")
+SEMI = {**_SEMI, "label": "semi-active (seed law)"}
+
+
+def _passive(coefficient):
+    """The passive style with its label, for a damper of ``coefficient`` [N s/m]."""
+    return {**_PASSIVE, "label": passive_label(coefficient)}
 
 
 def fig05_switching_periods(passive_sine, frequency, path):
@@ -50,14 +57,15 @@ def fig06_inputs(chirp, step, chirp_time, step_time, path):
     return _save(fig, path)
 
 
-def fig09_passive_response(passive_chirp, passive_step, path):
-    """Seed Fig. 9 (classical damper): body displacement on the two inputs."""
+def fig09_passive_response(passive_chirp, passive_step, passive_coefficient, path):
+    """Seed Fig. 9 (classical damper): body displacement on the two inputs; the damper's
+    ``passive_coefficient`` [N s/m] labels it."""
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.4))
     for ax, result, title in ((a, passive_chirp, "a) variable sinusoid"),
                               (b, passive_step, "b) step")):
         ax.plot(result.time, result["road_displacement"][0], color="0.7", lw=0.8,
                 label="road")
-        ax.plot(result.time, result["body_displacement"][0], **PASSIVE)
+        ax.plot(result.time, result["body_displacement"][0], **_passive(passive_coefficient))
         ax.set_title(title)
         ax.set_xlabel("time [s]")
         ax.set_ylabel("body displacement [m]")
@@ -66,12 +74,12 @@ def fig09_passive_response(passive_chirp, passive_step, path):
     return _save(fig, path)
 
 
-def fig14_body_response(passive, semi, path):
+def fig14_body_response(passive, semi, passive_coefficient, path):
     """Seed Fig. 14: body displacement and acceleration, passive vs semi-active."""
     fig, (a, b) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
     for ax, signal, label in ((a, "body_displacement", "a) body displacement [m]"),
                               (b, "body_acceleration", "b) body acceleration [m/s^2]")):
-        ax.plot(passive.time, passive[signal][0], **PASSIVE)
+        ax.plot(passive.time, passive[signal][0], **_passive(passive_coefficient))
         ax.plot(semi.time, semi[signal][0], **SEMI)
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
@@ -98,12 +106,12 @@ def fig15_control_system(semi, window, path):
     return _save(fig, path)
 
 
-def fig_claim_by_frequency(passive, semi, chirp, path):
+def fig_claim_by_frequency(passive, semi, chirp, passive_coefficient, path):
     """Per-half-cycle peak body acceleration vs frequency, and its change with the claim line."""
     f, p = per_cycle_peaks(passive, chirp)
     _, s = per_cycle_peaks(semi, chirp)
     fig, (a, b) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-    a.plot(f, p, "o-", ms=3, **PASSIVE)
+    a.plot(f, p, "o-", ms=3, **_passive(passive_coefficient))
     a.plot(f, s, "o-", ms=3, **SEMI)
     a.set_ylabel("peak body acceleration\nper half cycle [m/s^2]")
     a.legend(fontsize="small")

@@ -11,8 +11,8 @@ import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
 from ..plotting import save_figure as _save  # noqa: E402
-from . import frequency as freq  # noqa: E402
-from .compare import road_group  # noqa: E402
+from ..studies import frequency as freq  # noqa: E402
+from ..studies.compare import road_group  # noqa: E402
 
 BRANCH_STYLE = {"symmetric": {"color": "tab:blue"}, "offset down": {"color": "tab:red"},
                 "offset up": {"color": "tab:orange", "ls": "--"}}
