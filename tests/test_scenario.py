@@ -282,6 +282,22 @@ def test_a_law_its_damper_cannot_serve_is_refused_before_the_run(tmp_path):
                      r"law cannot drive a Linear damper", stderr), stderr
 
 
+def test_a_custom_car_needs_its_passive_coefficient(tmp_path):
+    custom = GOOD.replace('parameter_set = "goszczak2020"\nsprung_mass = 400.0',
+                          "sprung_mass = 400.0\nunsprung_mass = 40.0\nspring_stiffness = 3e4\n"
+                          "tyre_stiffness = 2e5")
+    path = tmp_path / "custom.toml"
+    for passive, message in (("", r"`passive` is missing: a custom car has no nominal damper"),
+                             ('[passive]\ntype = "Linear"\n', r"`passive` has no `coefficient`")):
+        path.write_text(custom + passive)
+        code, _, stderr = run(["run", str(path), "--out", str(tmp_path / "out")])
+        assert code == 2 and re.search(message, stderr), stderr
+    path.write_text(custom + '[passive]\ncoefficient = 1800.0\n')
+    scenario = load_scenario(path)
+    assert scenario.passive == sa.dampers.Linear(1800.0) and scenario.car_name == "custom"
+    assert scenario.car == sa.QuarterCar(400.0, 40.0, 3e4, 2e5)
+
+
 def test_a_missing_or_unreadable_scenario_is_named(tmp_path):
     code, _, stderr = run(["run", str(tmp_path / "none.toml"), "--out", str(tmp_path / "o")])
     assert code == 2 and "`FILE`" in stderr and "does not exist" in stderr

@@ -364,15 +364,22 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}; see `{self.prog} --help`\n")
 
 
+def _output_options(command: argparse.ArgumentParser, folder: str) -> None:
+    """The options every running command has: ``--out`` (default ``folder``) and ``--quiet``."""
+    command.add_argument("--out", default=folder,
+                         help="output folder: new, empty, or an earlier run's (its files are "
+                              "replaced)")
+    command.add_argument("--quiet", action="store_true",
+                         help="no progress on stderr (none is written when it is not a "
+                              "terminal either)")
+
+
 def parser() -> argparse.ArgumentParser:
     """The parser of the command line."""
     top = _Parser(prog="semiactive", description=__doc__.split("\n", 1)[0])
     top.add_argument("--version", action="version", version=f"semiactive {__version__}")
     commands = top.add_subparsers(dest="command", required=True)
     paper = commands.add_parser("paper", help="reproduce the seed study into a folder")
-    paper.add_argument("--out", default="results/paper",
-                       help="output folder: new, empty, or an earlier run's (its files are "
-                            "replaced)")
     paper.add_argument("--c-min", type=float, default=None,
                        help="soft damping of the semi-active damper, the seed's 'almost zero' "
                             "[N s/m] (default: the goszczak2020 parameter set's soft_damping, "
@@ -387,15 +394,10 @@ def parser() -> argparse.ArgumentParser:
                             "[mm]' columns (units in the header), or an OpenCRG .crg file")
     paper.add_argument("--profile-speed", type=float, default=60.0,
                        help="speed over the measured profile [km/h] (default 60)")
-    paper.add_argument("--quiet", action="store_true",
-                       help="no progress on stderr (none is written when it is not a "
-                            "terminal either)")
+    _output_options(paper, "results/paper")
     paper.set_defaults(run=_paper)
     comp = commands.add_parser("compare", help="compare every control law of the library "
                                "against passive on the chirp, step, bump and ISO roads")
-    comp.add_argument("--out", default="results/compare",
-                      help="output folder: new, empty, or an earlier run's (its files are "
-                           "replaced)")
     comp.add_argument("--cars", default="goszczak2020,megane",
                       help="parameter sets, comma-separated (default goszczak2020,megane)")
     comp.add_argument("--speeds", default="30,60,90,120",
@@ -417,19 +419,12 @@ def parser() -> argparse.ArgumentParser:
     comp.add_argument("--no-timing", action="store_true",
                       help="leave out the control-timing study (sensing, controller period "
                            "and delay, neutral position, jerk-free switching; about 30 s)")
-    comp.add_argument("--quiet", action="store_true",
-                      help="no progress on stderr (none is written when it is not a terminal "
-                           "either)")
+    _output_options(comp, "results/compare")
     comp.set_defaults(run=_compare)
     run = commands.add_parser("run", help="run the study a scenario file (TOML) describes "
                               "into a folder; see examples/ and docs/scenarios.md")
     run.add_argument("file", help="the scenario file, e.g. examples/seed.toml")
-    run.add_argument("--out", default="results/run",
-                     help="output folder: new, empty, or an earlier run's (its files are "
-                          "replaced)")
-    run.add_argument("--quiet", action="store_true",
-                     help="no progress on stderr (none is written when it is not a terminal "
-                          "either)")
+    _output_options(run, "results/run")
     run.set_defaults(run=_run)
     listed = commands.add_parser("list", help="the parameter sets, roads, dampers and laws, "
                                  "with their parameters, units and sources")

@@ -187,9 +187,13 @@ def _comparison(file: ScenarioFile, title: str):
     run = file.build(RunSettings, ("run",), file.table(("run",)))
     passive_table = file.table(("passive",))
     if passive_table:
+        linear = passive_table.get("type", "Linear") == "Linear"
+        if linear and nominal is None and "coefficient" not in passive_table:
+            raise file.error(("passive",), "has no `coefficient`, and a custom car has no "
+                             "nominal damper to take it from: add e.g. coefficient = 2200.0")
         passive = _typed(file, "dampers", ("passive",), {"type": "Linear", **passive_table},
-                         defaults={"coefficient": nominal} if nominal is not None and
-                         passive_table.get("type", "Linear") == "Linear" else None)
+                         defaults={"coefficient": nominal} if linear and nominal is not None
+                         else None)
     elif nominal is not None:
         passive = Linear(nominal)
     else:
