@@ -74,6 +74,7 @@ def test_paper_writes_figures_metrics_and_report(paper):
     assert html.count('<img src="data:image/png;base64,') == html.count("<img ") > 10
     assert not re.search(r"""(src|href)=["'](?!data:|#)""", html)
     assert "Provenance and references" in html and "ride: seeds</td>" in html
+    assert "The scenario file (seed_with_profile.toml)" in html  # run from a scenario
     assert "doi:10.21595/jve.2020.20578" in html and "ISO 2631-1:1997" in html
     # in our model the seed's law raises the peak body acceleration of the whole chirp (its
     # low-frequency bands; the claim holds only in the bands above the body resonance: README)

@@ -43,20 +43,20 @@ def test_consistent_sizing_passes_through_the_characteristic_point(critical):
 
 
 def test_force_curves_pass_through_the_point_for_every_cfl(result):
-    for row in result["curves"]["rows"]:
+    for row in result.curves["rows"]:
         if row["sizing"] == "consistent":
             # at 1 m/s, 0.04 % below the point's 1.0004 m/s
             assert row["ratio_at_1"] == pytest.approx(1.0, abs=1e-3)
 
 
 def test_raised_cfl_with_consistent_sizing_is_linear_within_half_a_percent(result):
-    row = study.curve_row(result["curves"], "consistent", 1e6)
+    row = study.curve_row(result.curves, "consistent", 1e6)
     assert row["max_deviation"] < 5e-3
     assert row["tanh_argument"] < 0.2  # the point is laminar
 
 
 def test_default_cfl_is_a_quadratic_damper(result):
-    row = study.curve_row(result["curves"], "consistent", 1e3)
+    row = study.curve_row(result.curves, "consistent", 1e3)
     # turbulent law F ~ v^2 through the point: F / F_lin = v / v_c
     assert row["tanh_argument"] > 10
     assert row["ratio_at_0.1"] == pytest.approx(0.1 / row["speed"], rel=0.01)
@@ -65,14 +65,14 @@ def test_default_cfl_is_a_quadratic_damper(result):
 
 
 def test_turbulent_sizing_at_raised_cfl_is_far_too_stiff(result):
-    row = study.curve_row(result["curves"], "turbulent", 1e6)
+    row = study.curve_row(result.curves, "turbulent", 1e6)
     # the 5.6 mm turbulent orifice at CFL 1e6 is laminar: c = A^2 / G with G ~ d^3 / (nu CFL)
-    consistent = study.curve_row(result["curves"], "consistent", 1e6)
+    consistent = study.curve_row(result.curves, "consistent", 1e6)
     expected = (consistent["orifice_diameter"] / row["orifice_diameter"]) ** 3
     assert row["ratio_at_1"] == pytest.approx(expected, rel=0.02)
     assert row["ratio_at_0.1"] > 10
-    ratios = [r for _, r in result["turbulent_stiffness"]]
-    nus = [nu for nu, _ in result["turbulent_stiffness"]]
+    ratios = [r for _, r in result.turbulent_stiffness]
+    nus = [nu for nu, _ in result.turbulent_stiffness]
     assert np.allclose(np.array(ratios) / np.array(nus), ratios[0] / nus[0], rtol=1e-6)
 
 
@@ -80,19 +80,19 @@ def test_turbulent_sizing_at_raised_cfl_is_far_too_stiff(result):
 
 
 def test_default_cfl_passive_car_differs_from_the_linear_one(result):
-    changes = result["passive"]["changes"]
+    changes = result.passive["changes"]
     # on the step the body settles at speeds << 1 m/s, where the quadratic damper has a small
     # fraction of the linear damping: larger overshoot and much more residual oscillation
     assert changes["step"]["default"]["body_displacement_peak"] > 5.0
     assert changes["step"]["default"]["body_acceleration_rms"] > 20.0
     # the sweep runs at 0.5-2 m/s around the point, where the two dampers are closer
     assert changes["chirp"]["default"]["body_acceleration_rms"] > 2.0
-    assert result["passive"]["diagnostics"] == []
+    assert result.passive["diagnostics"] == []
 
 
 def test_raised_cfl_passive_car_matches_the_linear_one(result):
     for road in ("chirp", "step"):
-        for value in result["passive"]["changes"][road]["laminar"].values():
+        for value in result.passive["changes"][road]["laminar"].values():
             assert abs(value) < 1.0
 
 
@@ -108,7 +108,7 @@ def _damping_ratio_from_decay(time, displacement, final, start):
 
 
 def test_held_open_bypass_is_the_open_valve_and_leaves_almost_no_damping(result):
-    bypass = result["bypass"]
+    bypass = result.bypass
     assert bypass["curve_difference"] < 1e-12
     assert bypass["command_difference"] < 1e-12
     assert bypass["coefficient_open"] < 0.02 * bypass["coefficient_closed"]
@@ -129,19 +129,19 @@ def test_held_open_bypass_is_the_open_valve_and_leaves_almost_no_damping(result)
 
 
 def test_chirp_peak_jerk_falls_monotonically_with_the_valve_time_constant(result):
-    rows = [r for r in result["valve"]["rows"] if 0.002 <= r["time_constant"] <= 0.02]
+    rows = [r for r in result.valve["rows"] if 0.002 <= r["time_constant"] <= 0.02]
     assert len(rows) >= 5
     jerk = [r["chirp_jerk_peak"] for r in rows]
     assert study.monotonic(jerk)
     # roughly 1 / tau, and still far above the passive car even at 20 ms
     assert jerk[0] / jerk[-1] > 5
-    assert jerk[-1] > 10 * result["valve"]["passive"]["chirp"]["jerk_peak"]
+    assert jerk[-1] > 10 * result.valve["passive"]["chirp"]["jerk_peak"]
 
 
 def test_step_peak_jerk_falls_overall_but_not_monotonically(result):
-    rows = [r for r in result["valve"]["rows"] if 0.002 <= r["time_constant"] <= 0.02]
+    rows = [r for r in result.valve["rows"] if 0.002 <= r["time_constant"] <= 0.02]
     jerk = [r["step_jerk_peak"] for r in rows]
-    ideal = result["valve"]["rows"][0]
+    ideal = result.valve["rows"][0]
     assert ideal["time_constant"] == 0.0
     assert max(jerk) < ideal["step_jerk_peak"]
     assert jerk[-1] < 0.5 * jerk[0]
@@ -150,7 +150,7 @@ def test_step_peak_jerk_falls_overall_but_not_monotonically(result):
 
 
 def test_a_slower_valve_raises_the_body_acceleration_on_the_sweep(result):
-    rows = [r for r in result["valve"]["rows"]]
+    rows = [r for r in result.valve["rows"]]
     assert study.monotonic([r["chirp_acceleration_peak"] for r in rows], increasing=True)
     assert study.monotonic([r["chirp_acceleration_rms"] for r in rows], increasing=True)
 
@@ -163,7 +163,7 @@ def test_peak_jerk_is_on_openings_and_openings_are_much_faster():
 
 
 def test_peak_jerk_falls_on_an_opening(result):
-    for row in result["valve"]["rows"]:
+    for row in result.valve["rows"]:
         assert row["chirp_jerk_peak_while_opening"]
 
 
@@ -178,15 +178,15 @@ def test_ideal_valve_jerk_grows_as_one_over_dt():
 
 
 def test_the_switching_time_runs_are_converged_in_acceleration(result):
-    assert result["valve"]["coarse_fine_acceleration_difference"] < 0.02
-    assert result["valve"]["diagnostics"] == []
+    assert result.valve["coarse_fine_acceleration_difference"] < 0.02
+    assert result.valve["diagnostics"] == []
 
 
 # ---------------------------------------------------------------- the seed's claim
 
 
 def test_ideal_hydraulic_valve_keeps_the_ideal_damper_result(result):
-    valve = result["valve"]
+    valve = result.valve
     ideal_valve = valve["rows"][0]
     assert ideal_valve["time_constant"] == 0.0
     keeps = ideal_valve["keeps_ideal"]
@@ -198,12 +198,12 @@ def test_ideal_hydraulic_valve_keeps_the_ideal_damper_result(result):
 
 
 def test_slow_valves_lose_the_ideal_result(result):
-    slowest = result["valve"]["rows"][-1]
+    slowest = result.valve["rows"][-1]
     assert slowest["time_constant"] == pytest.approx(0.02)
     assert not slowest["keeps_ideal"]["keeps"]
     verdict = slowest["claim"]
     assert len(verdict["bands_where_it_holds"]) < len(
-        result["valve"]["ideal_verdict"]["bands_where_it_holds"])
+        result.valve["ideal_verdict"]["bands_where_it_holds"])
 
 
 def test_keeps_ideal_result_compares_bands_and_outcome():

@@ -40,6 +40,7 @@ def test_the_seed_scenario_is_what_the_paper_command_runs(stubs, tmp_path):
     assert run(["run", str(EXAMPLES / "seed.toml"), "--out", str(tmp_path / "run")])[0] == 0
     scenario = (stubs["calls"][-1], stubs["comparison"], stubs["title"])
     assert scenario == paper  # the same settings objects, field by field, into write_paper
+    assert stubs["scenario_file"] == str(EXAMPLES / "seed.toml")  # quoted in its report
     assert isinstance(load_scenario(EXAMPLES / "seed.toml"), SeedScenario)
 
 
@@ -304,7 +305,8 @@ def test_a_missing_or_unreadable_scenario_is_named(tmp_path):
     path = tmp_path / "s.toml"
     path.write_text('study = "sead"\n')
     code, _, stderr = run(["run", str(path), "--out", str(tmp_path / "o")])
-    assert code == 2 and re.search(r"s.toml:1: `study`='sead' is not one of comparison, seed; did you mean 'seed'\?", stderr)
+    assert code == 2 and re.search(r"s.toml:1: `study`='sead' is not one of comparison, seed; "
+                                   r"did you mean 'seed'\?", stderr)
     path.write_text('study = "seed"\n[ideal]\ndt = 0.0007\n')
     code, _, stderr = run(["run", str(path), "--out", str(tmp_path / "o")])
     assert code == 2 and "[ideal]: `dt`=0.0007 s is not a whole number of steps" in stderr

@@ -220,14 +220,15 @@ def check_seed(scenario, names: dict) -> None:
         check_profile(scenario.ride, f"{owner}: `{option}`", *names["profile_speed"])
 
 
-def _write_seed(command: str, args, scenario) -> int:
-    """Run the seed study ``scenario`` (a ``SeedScenario``) into ``args.out``."""
+def _write_seed(command: str, args, scenario, scenario_file=None) -> int:
+    """Run the seed study ``scenario`` (a ``SeedScenario``, read from ``scenario_file`` or
+    built from the options) into ``args.out``."""
     from .report.paper import write_paper
 
     claim = claim_folder(command, args)
     output = write_paper(claim.folder, scenario.settings, scenario.hydraulic, scenario.ride,
                          comparison=scenario.comparison, progress=Progress(4, quiet=args.quiet),
-                         title=scenario.title)
+                         title=scenario.title, scenario_file=scenario_file)
     written = _output.record(claim.folder, args.command_line, __version__)
     verdict = output["metrics"]["claim"]
     figures = sum(name.endswith(".png") for name in written)
@@ -254,7 +255,7 @@ def _run(args) -> int:
                               "compare_dt": (f"{args.file}: [compare]", "dt"),
                               "profile": (where, "profile"),
                               "profile_speed": ("`profile_speed`", None)})
-        return _write_seed(command, args, scenario)
+        return _write_seed(command, args, scenario, args.file)
 
     from .report.scenario_section import write_scenario
     from .studies.scenario import run_scenario

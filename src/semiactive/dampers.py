@@ -394,7 +394,8 @@ class Hydraulic(Damper):
                 f"Hydraulic: `rod_diameter`={rod.flat[i].item()!r} m is not smaller than "
                 f"`piston_diameter`={piston.flat[i].item()!r} m: the annulus would be empty; "
                 "give a rod thinner than the piston (the seed: "
-                f"{SEED_HYDRAULIC['rod_diameter']:g} m in {SEED_HYDRAULIC['piston_diameter']:g} m)")
+                f"{SEED_HYDRAULIC['rod_diameter']:g} m in "
+                f"{SEED_HYDRAULIC['piston_diameter']:g} m)")
 
     def _fluid(self):
         return (self.density, self.kinematic_viscosity, self.max_flow_coefficient,

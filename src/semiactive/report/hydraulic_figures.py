@@ -181,11 +181,10 @@ def fig_valve_time(valve, switching, path):
     b.set_xlabel("valve time constant [ms]")
     b.set_ylabel("semi-active vs passive [%]")
     b.set_title("b) body acceleration, whole record")
-    for s in switching.values():  # c_eq(t / tau) is the same for every tau
-        x = s["time"] / (s["time"][-1] / 6.0)
-        c.plot(x, s["closing"], color="0.35", label="after a close command")
-        c.plot(x, s["opening"], color="tab:green", label="after an open command")
-        break
+    s = switching  # c_eq(t / tau) is the same for every tau
+    x = s["time"] / (s["time"][-1] / 6.0)
+    c.plot(x, s["closing"], color="0.35", label="after a close command")
+    c.plot(x, s["opening"], color="tab:green", label="after an open command")
     c.set_xlabel("time after the command / valve time constant [-]")
     c.set_ylabel("c_eq / c_eq closed [-]")
     c.set_title("c) damping follows the valve unevenly")

@@ -35,7 +35,7 @@ def _g(value, digits=3):
 
 
 def _metrics(out, hydraulic, elapsed):
-    curves, passive, bypass, valve = out["curves"], out["passive"], out["bypass"], out["valve"]
+    curves, passive, bypass, valve = out.curves, out.passive, out.bypass, out.valve
     chirp_jerk = [r["chirp_jerk_peak"] for r in valve["rows"] if r["time_constant"] > 0]
     step_jerk = [r["step_jerk_peak"] for r in valve["rows"] if r["time_constant"] > 0]
     rows = []
@@ -47,12 +47,12 @@ def _metrics(out, hydraulic, elapsed):
                        "keeps_ideal_result": r["keeps_ideal"]["keeps"]})
     keeps = [r["time_constant"] for r in valve["rows"] if r["keeps_ideal"]["keeps"]]
     return jsonable({
-        "hydraulic_settings": out["hydraulic_settings"],
+        "hydraulic_settings": out.hydraulic_settings,
         "linear_coefficient": curves["linear_coefficient"],
         "force_curves": curves["rows"],
         "turbulent_sizing_stiffness_vs_viscosity": [
             {"kinematic_viscosity": nu, "stiffness_ratio": ratio}
-            for nu, ratio in out["turbulent_stiffness"]],
+            for nu, ratio in out.turbulent_stiffness],
         "passive": {"metrics": passive["metrics"], "changes_percent": passive["changes"],
                     "diagnostics": passive["diagnostics"]},
         "bypass": {k: bypass[k] for k in ("curve_difference", "coefficient_closed",
@@ -68,20 +68,20 @@ def _metrics(out, hydraulic, elapsed):
             "ideal_valve_jerk": valve["ideal_valve_jerk_dt"],
             "coarse_fine_acceleration_difference": valve["coarse_fine_acceleration_difference"],
             "diagnostics": valve["diagnostics"]},
-        "switching": {k: {m: v for m, v in s.items() if not isinstance(v, np.ndarray)}
-                      for k, s in out["switching"].items()},
+        "switching": {m: v for m, v in out.switching.items()
+                      if not isinstance(v, np.ndarray)},
         "elapsed_seconds": elapsed,
     })
 
 
 def _trap_text(out):
-    curves, passive = out["curves"], out["passive"]
-    hyd = out["hydraulic_settings"]
+    curves, passive = out.curves, out.passive
+    hyd = out.hydraulic_settings
     default = study.curve_row(curves, "consistent", hyd["default_critical_flow_number"])
     laminar = study.curve_row(curves, "consistent", hyd["laminar_critical_flow_number"])
     turbulent = study.curve_row(curves, "turbulent", hyd["laminar_critical_flow_number"])
     ch, st = passive["changes"]["chirp"], passive["changes"]["step"]
-    stiff = out["turbulent_stiffness"]
+    stiff = out.turbulent_stiffness
     cfl_1e4 = study.curve_row(curves, "consistent", 1e4)
     cfl_1e5 = study.curve_row(curves, "consistent", 1e5)
 
@@ -273,7 +273,7 @@ def _valve_text(valve, switching, hydraulic):
     step_jerk = [rows[t]["step_jerk_peak"] for t in taus]
     chirp_mono = study.monotonic(chirp_jerk)
     step_mono = study.monotonic(step_jerk)
-    s = next(iter(switching.values()))
+    s = switching
     keeps = [t for t in sorted(rows) if rows[t]["keeps_ideal"]["keeps"]]
     lost = [t for t in sorted(rows) if not rows[t]["keeps_ideal"]["keeps"]]
     openings = sum(r["chirp_jerk_peak_while_opening"] for r in rows.values())
@@ -349,16 +349,16 @@ def build(out_dir: pathlib.Path, settings: seed.SeedSettings | None = None,
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     result = study.run(settings, hydraulic)
-    valve = result["valve"]
+    valve = result.valve
     tau = hydraulic.valve_time_constant
     paths = {
-        "curves": fig_force_velocity(result["curves"], out / "hyd_force_velocity.png"),
-        "passive": fig_passive_response(result["passive"], out / "hyd_fig09_fig10_passive.png"),
-        "bypass": fig_bypass(result["bypass"], out / "hyd_fig12_bypass.png"),
-        "fig14": fig_semi_active(valve, tau, result["curves"]["linear_coefficient"],
+        "curves": fig_force_velocity(result.curves, out / "hyd_force_velocity.png"),
+        "passive": fig_passive_response(result.passive, out / "hyd_fig09_fig10_passive.png"),
+        "bypass": fig_bypass(result.bypass, out / "hyd_fig12_bypass.png"),
+        "fig14": fig_semi_active(valve, tau, result.curves["linear_coefficient"],
                                  out / "hyd_fig14_body_response.png"),
         "fig15": fig_control_system(valve, tau, (6.0, 8.0), out / "hyd_fig15_control.png"),
-        "valve": fig_valve_time(valve, result["switching"], out / "hyd_valve_time.png"),
+        "valve": fig_valve_time(valve, result.switching, out / "hyd_valve_time.png"),
     }
     elapsed = time.perf_counter() - start
     metrics = _metrics(result, hydraulic, elapsed)
@@ -368,18 +368,19 @@ def build(out_dir: pathlib.Path, settings: seed.SeedSettings | None = None,
 
 
 def _parts(result, hydraulic, rel, elapsed):
-    valve, hyd = result["valve"], result["hydraulic_settings"]
-    linear = result["curves"]["linear_coefficient"]
+    valve, hyd = result.valve, result.hydraulic_settings
+    linear = result.curves["linear_coefficient"]
     tau = hydraulic.valve_time_constant
     claim = valve["claim"]["verdict"]
     ideal = valve["ideal_verdict"]
-    valve_text, keep_text, lost_text = _valve_text(valve, result["switching"], hydraulic)
+    valve_text, keep_text, lost_text = _valve_text(valve, result.switching, hydraulic)
     row = next(r for r in valve["rows"] if r["time_constant"] == tau)
-    linear_row = study.curve_row(result["curves"], "consistent",
+    linear_row = study.curve_row(result.curves, "consistent",
                                  hyd["laminar_critical_flow_number"])
     verdict_text = (
         f"With the hydraulic damper (CFL 1e6, consistent sizing) and a {1e3 * tau:g} ms bypass "
-        f"valve the seed's claim {'holds' if claim['holds_for_whole_record'] else 'does not hold'} "
+        "valve the seed's claim "
+        f"{'holds' if claim['holds_for_whole_record'] else 'does not hold'} "
         "for the whole variable-sinusoid record: the peak body acceleration changes by "
         f"{_percent(claim['whole_record_change_percent'])} (ideal two-state damper: "
         f"{_percent(ideal['whole_record_change_percent'])}). It holds in "
@@ -400,12 +401,12 @@ def _parts(result, hydraulic, rel, elapsed):
         html.figure(rel["curves"], "Force-velocity curves of the seed's damper (bypass closed) "
                     f"for critical flow numbers 1e2 to 1e6 against the linear {linear:.1f} N s/m "
                     "damper, and their ratio to it for both sizing rules (log scale)."),
-        _curve_table(result["curves"]),
+        _curve_table(result.curves),
         html.figure(rel["passive"], "Seed Figs. 9 and 10: the passive car with the linear "
                     "damper and with the hydraulic damper at CFL 1000 and 1e6 (the 1e6 curve "
                     "lies on the linear one). The step is shown from 0.5 s to 4 s."),
-        _passive_table(result["passive"]),
-        *_bypass_parts(result["bypass"], rel["bypass"]),
+        _passive_table(result.passive),
+        *_bypass_parts(result.bypass, rel["bypass"]),
         html.section("Seed Figs. 14-15 with the hydraulic damper and a real valve"),
         html.verdict(verdict_text, claim["holds_for_whole_record"]),
         html.figure(rel["fig14"], f"Body displacement and acceleration on the variable "
@@ -430,12 +431,12 @@ def _parts(result, hydraulic, rel, elapsed):
             f"How this was computed: compiled fixed-step engine (RK4, the valve opening "
             f"integrated exactly between steps, the hydraulic force from a c_eq table up to "
             f"{hyd['max_speed']:g} m/s), the seed's car, inputs and dt "
-            f"{result['settings']['dt']:g} s; the switching-time runs at dt "
+            f"{result.settings['dt']:g} s; the switching-time runs at dt "
             f"{hyd['jerk_dt']:g} s, where the peak jerk is converged within about 2 % (the "
             "accelerations at the two steps agree within "
             f"{100 * valve['coarse_fine_acceleration_difference']:.1f} %). The linear "
             f"reference is {linear:.1f} N s/m, A^2 dp_c / Q_c, which the seed rounds to "
-            f"{result['settings']['c_max']:g}. "
+            f"{result.settings['c_max']:g}. "
             f"Computed in {elapsed:.1f} s."),
     ]
     return parts

@@ -65,7 +65,7 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
                 ride: RideSettings | None = None,
                 comparison: compare.CompareSettings | None = None,
                 progress: Progress | None = None,
-                title: str = "The seed study reproduced") -> dict:
+                title: str = "The seed study reproduced", scenario_file=None) -> dict:
     """Run the seed study and write figures, metrics.json and report.html into ``out_dir``.
 
     out_dir : str or Path - output folder (created if missing)
@@ -76,6 +76,8 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
         `semiactive compare` (about a minute, most of it the reference-solver checks)
     progress : Progress - announces the four stages; None: silent
     title : str - the report's title (a scenario file's ``title``) [-]
+    scenario_file : str, Path or None - the scenario file the study was run from, quoted in
+        the report; None when it came from the command line's options [-]
     """
     settings = settings or study.SeedSettings()
     progress = progress or Progress.silent()
@@ -117,13 +119,22 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
     (out / "metrics.json").write_text(json.dumps(metrics, indent=2))
     page = html.page(title,
                      _ideal_parts(metrics, settings, paths) + hydraulic_parts + ride_parts
-                     + compare_parts + provenance_part({
+                     + compare_parts + _scenario_parts(scenario_file) + provenance_part({
                          "ideal dampers": metrics["settings"],
                          "hydraulic damper": hydraulic_metrics["hydraulic_settings"],
                          "ride": ride_metrics["settings"],
                          "law comparison": compare_metrics["settings"]}), out)
     (out / "report.html").write_text(page)
     return {"metrics": metrics, "files": {k: str(v) for k, v in paths.items()}}
+
+
+def _scenario_parts(scenario_file) -> list[str]:
+    """The scenario file quoted, when the study was run from one."""
+    if scenario_file is None:
+        return []
+    path = pathlib.Path(scenario_file)
+    return [html.section(f"The scenario file ({path.name})"),
+            html.preformatted(path.read_text(encoding="utf-8-sig"))]
 
 
 def _ideal_runs(settings, out):

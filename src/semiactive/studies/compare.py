@@ -51,7 +51,8 @@ METRIC_KEYS = {
     "power_mean": ("damper_power_mean", "W"),
     "power_peak": ("damper_power_peak", "W"),
 }
-"""Metrics of every row: name -> (summary key, unit); pooled over seeds by ``ride.pool_metrics``."""
+"""Metrics of every row: name -> (summary key, unit); pooled over seeds by
+``ride.pool_metrics``."""
 TABLE_METRICS = ("a_w", "vdv", "tyre_load_ratio", "travel_rms", "travel_peak", "jerk_peak")
 """The metrics of the comparison table, each relative to passive (lower is better)."""
 FREQUENCY_BANDS = ((0.5, 2.0), (2.0, 8.0), (8.0, 20.0))

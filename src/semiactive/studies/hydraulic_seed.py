@@ -26,6 +26,7 @@ from semiactive._validation import check_choice, check_number
 from semiactive.exceptions import ParameterError
 
 from . import goszczak2020 as seed
+from .change import percent_change
 
 CURVE_SPEEDS = (0.1, 1.0, 2.0)
 """Speeds at which force ratios to the linear damper are reported [m/s]."""
@@ -217,8 +218,9 @@ def _summary(result, case=0) -> dict:
     return {key: float(result.summary[key][case]) for key in PASSIVE_METRICS}
 
 
-def _change(new, old):
-    return 100.0 * (new / old - 1.0)
+def _change(new, old) -> float:
+    """``change.percent_change`` of one value [%]."""
+    return float(percent_change(new, old))
 
 
 def passive_comparison(settings: seed.SeedSettings | None = None,
@@ -492,22 +494,45 @@ def monotonic(values, increasing=False) -> bool:
     return bool(np.all(steps > 0) if increasing else np.all(steps < 0))
 
 
+@dataclass(frozen=True)
+class HydraulicStudy:
+    """The whole hydraulic part of the seed study.
+
+    settings : dict - the ideal part's ``SeedSettings`` as a dict [-]
+    hydraulic_settings : dict - the ``HydraulicSettings`` as a dict [-]
+    curves : dict - ``force_curves`` [-]
+    turbulent_stiffness : list - ``turbulent_sizing_stiffness``: (viscosity [m^2/s], factor
+        [-]) pairs [-]
+    passive : dict - ``passive_comparison`` (Figs. 9-10) [-]
+    bypass : dict - ``bypass_comparison`` (Fig. 12) [-]
+    valve : dict - ``valve_time_study`` (Figs. 14-15, the switching time) [-]
+    switching : dict - ``coefficient_switching_times`` of the seed's valve, with its
+        ``time_constant`` [s]
+    """
+
+    settings: dict
+    hydraulic_settings: dict
+    curves: dict
+    turbulent_stiffness: list
+    passive: dict
+    bypass: dict
+    valve: dict
+    switching: dict
+
+
 def run(settings: seed.SeedSettings | None = None,
-        hydraulic: HydraulicSettings | None = None) -> dict:
+        hydraulic: HydraulicSettings | None = None) -> HydraulicStudy:
     """The whole hydraulic part: force curves, passive comparison (Figs. 9-10), bypass closed vs
     open (Fig. 12), Figs. 14-15 and the switching-time study, the stiffness of turbulent
-    sizing against the viscosity and ``switching`` (``coefficient_switching_times`` of the
-    seed's valve); plus ``settings`` and ``hydraulic_settings`` as dicts."""
+    sizing against the viscosity and the switching of the seed's valve."""
     settings = settings or seed.SeedSettings()
     hydraulic = hydraulic or HydraulicSettings()
-    tau = hydraulic.valve_time_constant or 0.005  # c_eq(t / tau) does not depend on tau
-    switching = {f"{1e3 * tau:g} ms": coefficient_switching_times(
+    # c_eq(t / tau) does not depend on tau: an ideal valve (0) is shown with the slowest one
+    tau = hydraulic.valve_time_constant or max(hydraulic.time_constants)
+    switching = {"time_constant": float(tau), **coefficient_switching_times(
         seed_damper(hydraulic.laminar_critical_flow_number), tau)}
-    return {"settings": asdict(settings), "hydraulic_settings": asdict(hydraulic),
-            "curves": force_curves(hydraulic),
-            "turbulent_stiffness": turbulent_sizing_stiffness(
-                hydraulic.laminar_critical_flow_number),
-            "passive": passive_comparison(settings, hydraulic),
-            "bypass": bypass_comparison(settings, hydraulic),
-            "valve": valve_time_study(settings, hydraulic),
-            "switching": switching}
+    return HydraulicStudy(
+        asdict(settings), asdict(hydraulic), force_curves(hydraulic),
+        turbulent_sizing_stiffness(hydraulic.laminar_critical_flow_number),
+        passive_comparison(settings, hydraulic), bypass_comparison(settings, hydraulic),
+        valve_time_study(settings, hydraulic), switching)
