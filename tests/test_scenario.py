@@ -299,6 +299,29 @@ def test_a_custom_car_needs_its_passive_coefficient(tmp_path):
     assert scenario.car == sa.QuarterCar(400.0, 40.0, 3e4, 2e5)
 
 
+def test_a_measured_road_is_read_from_a_file_beside_the_scenario(tmp_path):
+    distance = np.arange(0.0, 200.0, 0.05)
+    (tmp_path / "road.csv").write_text("Distance (m); Elevation (mm)\n" + "".join(
+        f"{d:.2f}; {3 * np.sin(d):.4f}\n" for d in distance))
+    measured = ('[[roads]]\ntype = "Measured"\nlabel = "scan"\nfile = "road.csv"\n'
+                "speed = 10.0\n")
+    text = GOOD.replace("[run]", measured + "[run]")
+    path = tmp_path / "m.toml"
+    path.write_text(text)
+    road = load_scenario(path).roads[2]
+    expected = sa.roads.Measured.from_csv(tmp_path / "road.csv", 10.0)
+    np.testing.assert_array_equal(road.road.height, expected.height)
+    assert road.label == "scan" and road.road.speed == 10.0
+    for edit, message in ((("speed = 10.0\n", ""), "`roads[3]` has no `speed`"),
+                          (('"road.csv"', '"none.csv"'),
+                           "`roads[3].file`='none.csv' is not a road profile"),
+                          (("speed = 10.0\n", "speed = 10.0\nlateral_offset = 0.5\n"),
+                           "`roads[3].lateral_offset` is an option of .crg profiles only")):
+        path.write_text(text.replace(*edit))
+        code, _, stderr = run(["run", str(path), "--out", str(tmp_path / "out")])
+        assert code == 2 and message in stderr, stderr
+
+
 def test_a_missing_or_unreadable_scenario_is_named(tmp_path):
     code, _, stderr = run(["run", str(tmp_path / "none.toml"), "--out", str(tmp_path / "o")])
     assert code == 2 and "`FILE`" in stderr and "does not exist" in stderr

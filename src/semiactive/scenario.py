@@ -28,6 +28,10 @@ A scenario is one of two studies, named by the top-level key ``study``:
       length = 2600.0
       seed = [1, 2, 3, 4]        # arrays make a batch, pooled (as seeds) in the metrics
       duration = 100.0
+      [[roads]]                  # a measured profile, CSV or OpenCRG, beside the scenario
+      type = "Measured"
+      file = "road.csv"
+      speed = 16.7
       [run]                      # studies.scenario.RunSettings
       dt = 0.001
       initial_state = "road"
@@ -137,6 +141,40 @@ def _typed(file: ScenarioFile, kind: str, path: tuple, table: dict, skip=(), def
     return file.build(known[name], path, table, skip=("type", *skip), defaults=defaults)
 
 
+MEASURED_KEYS = ("type", "label", "duration", "file", "speed", "distance_unit", "height_unit",
+                 "delimiter", "distance_column", "height_column", "max_gap_ratio",
+                 "lateral_offset")
+"""Keys of a ``[[roads]]`` table that reads a measured profile from a ``file``: the reader's
+options of ``Measured.from_csv`` (or, for a .crg file, ``from_crg``'s ``lateral_offset``)."""
+
+
+def _measured(file: ScenarioFile, path: tuple, table: dict):
+    """The measured road of a ``[[roads]]`` table with ``file`` (a CSV or OpenCRG .crg path,
+    relative to the scenario's folder) and ``speed`` [m/s]."""
+    from .roads import Measured
+
+    file.check_keys(path, table, MEASURED_KEYS)
+    name = table["file"]
+    if not isinstance(name, str) or not name.strip():
+        raise file.error(path + ("file",), f"={name!r} must be the path of a profile file")
+    if "speed" not in table:
+        raise file.error(path, "has no `speed`: give the travel speed in m/s, e.g. 16.7")
+    profile = file.path.parent / name  # an absolute path stays absolute
+    crg = profile.suffix.lower() == ".crg"
+    options = {key: table[key] for key in MEASURED_KEYS[5:] if key in table}
+    if crg and set(options) - {"lateral_offset"}:
+        raise file.error(path + (sorted(set(options) - {"lateral_offset"})[0],),
+                         "is an option of CSV profiles; a .crg file takes only lateral_offset")
+    if not crg and "lateral_offset" in options:
+        raise file.error(path + ("lateral_offset",), "is an option of .crg profiles only")
+    try:
+        if crg:
+            return Measured.from_crg(profile, table["speed"], **options)
+        return Measured.from_csv(profile, table["speed"], **options)
+    except (ParameterError, OSError) as error:
+        raise file.error(path + ("file",), f"={name!r} is not a road profile: {error}") from None
+
+
 def _car(file: ScenarioFile):
     """(name, QuarterCar, source, nominal passive coefficient or None) of ``[car]``."""
     from .parameter_sets import load, parameter_sets
@@ -217,7 +255,10 @@ def _comparison(file: ScenarioFile, title: str):
                                      or not isinstance(duration, (int, float))
                                      or not math.isfinite(duration) or duration <= 0):
             raise file.error(path + ("duration",), f"={duration!r} must be a time > 0 [s]")
-        built = _typed(file, "roads", path, table, skip=("label", "duration"))
+        if table.get("type") == "Measured" and "file" in table:
+            built = _measured(file, path, table)
+        else:
+            built = _typed(file, "roads", path, table, skip=("label", "duration"))
         return RoadRun(label, built, None if duration is None else float(duration))
 
     laws = _labelled(file, "laws", "law", law)
