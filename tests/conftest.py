@@ -47,10 +47,10 @@ def stubs():
         for name in record["files"]:
             (out / name).write_text("stub")
 
-    def write_paper(out, settings, hydraulic, ride, comparison, progress, title, scenario_file):
+    def write_paper(out, settings, hydraulic, ride, comparison, progress, title, scenario):
         record["calls"].append(("paper", settings, hydraulic, ride))
         record["comparison"], record["title"] = comparison, title
-        record["scenario_file"] = scenario_file
+        record["scenario"] = scenario
         record["progress"] = (progress.enabled, progress.stages)  # as the stub ran
         write(out)
         return {"metrics": {"claim": {"holds_for_whole_record": False,

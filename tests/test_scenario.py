@@ -40,7 +40,8 @@ def test_the_seed_scenario_is_what_the_paper_command_runs(stubs, tmp_path):
     assert run(["run", str(EXAMPLES / "seed.toml"), "--out", str(tmp_path / "run")])[0] == 0
     scenario = (stubs["calls"][-1], stubs["comparison"], stubs["title"])
     assert scenario == paper  # the same settings objects, field by field, into write_paper
-    assert stubs["scenario_file"] == str(EXAMPLES / "seed.toml")  # quoted in its report
+    name, text = stubs["scenario"]  # quoted in its report, as it was read
+    assert name == "seed.toml" and text == (EXAMPLES / "seed.toml").read_text()
     assert isinstance(load_scenario(EXAMPLES / "seed.toml"), SeedScenario)
 
 
@@ -279,8 +280,9 @@ def test_a_law_its_damper_cannot_serve_is_refused_before_the_run(tmp_path):
                                  '[damper]\ntype = "Linear"\ncoefficient = 2200.0'))
     code, _, stderr = run(["run", str(path), "--out", str(tmp_path / "out")])
     assert code == 2
-    assert re.search(r"bad.toml:8: `laws\[1\]` \(SignSwitching\) cannot run: the SignSwitching "
-                     r"law cannot drive a Linear damper", stderr), stderr
+    assert re.search(r"bad.toml:8: `laws\[1\]` \(SignSwitching\) cannot run on roads\[1\] "
+                     r"\(Step\) .*: the SignSwitching law cannot drive a Linear damper", stderr), \
+        stderr
 
 
 def test_a_custom_car_needs_its_passive_coefficient(tmp_path):
@@ -314,9 +316,11 @@ def test_a_measured_road_is_read_from_a_file_beside_the_scenario(tmp_path):
     assert road.label == "scan" and road.road.speed == 10.0
     for edit, message in ((("speed = 10.0\n", ""), "`roads[3]` has no `speed`"),
                           (('"road.csv"', '"none.csv"'),
-                           "`roads[3].file`='none.csv' is not a road profile"),
+                           "`roads[3].file`='none.csv' is not a file"),
+                          (("speed = 10.0\n", "speed = -10.0\n"),
+                           "`roads[3].speed` is refused by the profile reader"),
                           (("speed = 10.0\n", "speed = 10.0\nlateral_offset = 0.5\n"),
-                           "`roads[3].lateral_offset` is an option of .crg profiles only")):
+                           "`roads[3].lateral_offset` is not a key here")):
         path.write_text(text.replace(*edit))
         code, _, stderr = run(["run", str(path), "--out", str(tmp_path / "out")])
         assert code == 2 and message in stderr, stderr
@@ -332,5 +336,42 @@ def test_a_missing_or_unreadable_scenario_is_named(tmp_path):
                                    r"did you mean 'seed'\?", stderr)
     path.write_text('study = "seed"\n[ideal]\ndt = 0.0007\n')
     code, _, stderr = run(["run", str(path), "--out", str(tmp_path / "o")])
-    assert code == 2 and "[ideal]: `dt`=0.0007 s is not a whole number of steps" in stderr
+    assert code == 2 and "s.toml:3: `ideal.dt`=0.0007 s is not a whole number of steps" in stderr
 
+
+
+@pytest.mark.parametrize("edit, message", [
+    (("gain = 4400.0", "gain = 4400.0\nperiod = 0.0015"),
+     r":11: `laws\[2\]` \(Skyhook\) cannot run on roads\[1\] \(Step\) .*`period`=0.0015 s"),
+    (("gain = 4400.0", "gain = [1000.0, 4400.0]"),
+     r":11: `laws\[2\]` \(Skyhook\) makes 2 cases on roads\[1\], which has 1: give arrays only"),
+    (('type = "SignSwitching"', 'type = "SignSwitching"\nlabel = "Passive"'),
+     r"`laws\[1\].label`='Passive' names its files as 'passive' does"),
+    (('damper = { type = "Continuous", c_min = 220.0, c_max = 4400.0 }',
+      'damper = "Continuous"'), r":14: `laws\[2\].damper`='Continuous' must be a table"),
+])
+def test_what_the_engine_would_refuse_is_refused_as_the_file_is_read(tmp_path, edit, message):
+    path = tmp_path / "bad.toml"
+    path.write_text(GOOD.replace(*edit, 1))
+    code, _, stderr = run(["run", str(path), "--out", str(tmp_path / "out")])
+    assert code == 2 and re.search(message, stderr), stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_damper_firm_level_defaults_to_the_cars_nominal_damper(tmp_path):
+    path = tmp_path / "megane.toml"
+    path.write_text(GOOD.replace('parameter_set = "goszczak2020"\nsprung_mass = 400.0',
+                                 'parameter_set = "megane"').replace("c_max = 4400.0\n", ""))
+    scenario = load_scenario(path)
+    assert scenario.passive == sa.dampers.Linear(1500.0)
+    assert scenario.laws[0].damper == sa.dampers.TwoState(c_min=220.0, c_max=1500.0)
+
+
+def test_a_law_worse_where_passive_is_zero_is_worse():
+    from semiactive.studies.change import versus_passive
+
+    changes = versus_passive({"lift_off_share": 0.0, "a_w": 1.0},
+                             {"lift_off_share": 0.12, "a_w": 1.0}, {"lift_off_share": "-",
+                                                                    "a_w": "m/s^2"})
+    assert [c.verdict for c in changes] == ["worse", "equal"]
+    assert np.isnan(changes[0].change)

@@ -191,33 +191,14 @@ def _paper(args) -> int:
         build(command, RideSettings, {}, profile=args.profile,
               profile_speed=args.profile_speed * KMH),
         CompareSettings())
+    from .scenario import check_seed
+
     check_seed(scenario, {"dt": (command, "--dt"), "profile": (command, "--profile"),
                           "compare_dt": (command, "the law comparison's dt"),
+                          "ride_dt": (command, "the ride study's dt"),
                           "profile_speed": ("`--profile-speed`",
                                             f"{args.profile_speed:g} km/h")})
     return _write_seed(command, args, scenario)
-
-
-def check_seed(scenario, names: dict) -> None:
-    """The checks of a seed study that need its settings: a step that divides the sweep and
-    the step run (and the law comparison's runs), a measured profile that loads and suits its
-    speed and step. ``names`` says how messages name the settings: "dt", "compare_dt" and
-    "profile" -> (owner, name), "profile_speed" -> (name, value with unit)."""
-    from ._validation import check_whole_steps
-    from .roads import Chirp
-    from .studies.ride import check_profile
-
-    settings = scenario.settings
-    check_whole_steps(*names["dt"], settings.dt,
-                      {"the seed's sweep": Chirp().natural_duration,
-                       "the step run": settings.step_duration})
-    comparison = scenario.comparison
-    check_whole_steps(*names["compare_dt"], comparison.dt,
-                      {"the ISO road runs": comparison.duration,
-                       "the step and bump runs": comparison.transient_duration})
-    if scenario.ride.profile is not None:
-        owner, option = names["profile"]
-        check_profile(scenario.ride, f"{owner}: `{option}`", *names["profile_speed"])
 
 
 def _write_seed(command: str, args, scenario, scenario_file=None) -> int:
@@ -228,7 +209,9 @@ def _write_seed(command: str, args, scenario, scenario_file=None) -> int:
     claim = claim_folder(command, args)
     output = write_paper(claim.folder, scenario.settings, scenario.hydraulic, scenario.ride,
                          comparison=scenario.comparison, progress=Progress(4, quiet=args.quiet),
-                         title=scenario.title, scenario_file=scenario_file)
+                         title=scenario.title,
+                         scenario=(os.path.basename(scenario_file), scenario.text)
+                         if scenario_file else None)
     written = _output.record(claim.folder, args.command_line, __version__)
     verdict = output["metrics"]["claim"]
     figures = sum(name.endswith(".png") for name in written)
@@ -249,12 +232,7 @@ def _run(args) -> int:
     from .scenario import SeedScenario, load_scenario
 
     scenario = load_scenario(args.file)
-    if isinstance(scenario, SeedScenario):
-        where = f"{args.file}: [ride]"
-        check_seed(scenario, {"dt": (f"{args.file}: [ideal]", "dt"),
-                              "compare_dt": (f"{args.file}: [compare]", "dt"),
-                              "profile": (where, "profile"),
-                              "profile_speed": ("`profile_speed`", None)})
+    if isinstance(scenario, SeedScenario):  # checked as it was read
         return _write_seed(command, args, scenario, args.file)
 
     from .report.scenario_section import write_scenario

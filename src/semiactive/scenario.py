@@ -53,8 +53,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import pathlib
 from dataclasses import dataclass
+
+import numpy as np
 
 from .exceptions import IncompatibleComponentsError, ParameterError
 from .scenario_file import ScenarioFile
@@ -78,6 +79,7 @@ class SeedScenario:
     hydraulic : HydraulicSettings - the hydraulic part [-]
     ride : RideSettings - the ride part [-]
     comparison : CompareSettings - the law comparison [-]
+    text : str - the scenario file as it was read ("" when built from options) [-]
     """
 
     title: str
@@ -85,6 +87,7 @@ class SeedScenario:
     hydraulic: object
     ride: object
     comparison: object
+    text: str = ""
 
 
 def load_scenario(path):
@@ -112,18 +115,47 @@ def _seed(file: ScenarioFile, title: str) -> SeedScenario:
     from .studies.ride import RideSettings
 
     ride_table = dict(file.table(("ride",)))
-    profile = ride_table.get("profile")
-    if isinstance(profile, str) and profile.strip():
-        ride_table["profile"] = str(file.path.parent / profile)  # absolute stays absolute
-        if not pathlib.Path(ride_table["profile"]).is_file():
-            raise file.error(("ride", "profile"), f"={profile!r} is not a file (looked for "
-                             f"{ride_table['profile']}); give a profile's path, relative to "
-                             "the scenario's folder")
-    return SeedScenario(
+    if ride_table.get("profile") is not None:
+        ride_table["profile"] = str(file.relative_file(("ride", "profile"),
+                                                       ride_table["profile"]))
+    scenario = SeedScenario(
         title, file.build(SeedSettings, ("ideal",), file.table(("ideal",))),
         file.build(HydraulicSettings, ("hydraulic",), file.table(("hydraulic",))),
         file.build(RideSettings, ("ride",), ride_table),
-        file.build(CompareSettings, ("compare",), file.table(("compare",))))
+        file.build(CompareSettings, ("compare",), file.table(("compare",))), file.text)
+
+    def name(table, key):
+        return f"{file.path}:{file.line((table, key))}", f"{table}.{key}"
+
+    check_seed(scenario, {"dt": name("ideal", "dt"), "ride_dt": name("ride", "dt"),
+                          "compare_dt": name("compare", "dt"),
+                          "profile": name("ride", "profile"),
+                          "profile_speed": ("`ride.profile_speed`", None)})
+    return scenario
+
+
+def check_seed(scenario, names: dict) -> None:
+    """The checks of a seed study that need its settings: a step that divides the sweep and
+    the step run (and the law comparison's runs), a measured profile that loads and suits its
+    speed and step. ``names`` says how messages name the settings: "dt", "ride_dt",
+    "compare_dt" and "profile" -> (owner, name), "profile_speed" -> (name, value with unit)."""
+    from ._validation import check_whole_steps
+    from .roads import Chirp
+    from .studies.ride import check_profile
+
+    settings = scenario.settings
+    check_whole_steps(*names["dt"], settings.dt,
+                      {"the seed's sweep": Chirp().natural_duration,
+                       "the step run": settings.step_duration})
+    check_whole_steps(*names["ride_dt"], scenario.ride.dt,
+                      {"the ISO road runs": scenario.ride.duration})
+    comparison = scenario.comparison
+    check_whole_steps(*names["compare_dt"], comparison.dt,
+                      {"the ISO road runs": comparison.duration,
+                       "the step and bump runs": comparison.transient_duration})
+    if scenario.ride.profile is not None:
+        owner, option = names["profile"]
+        check_profile(scenario.ride, f"{owner}: `{option}`", *names["profile_speed"])
 
 
 # --- the comparison study -----------------------------------------------------------------------
@@ -141,38 +173,34 @@ def _typed(file: ScenarioFile, kind: str, path: tuple, table: dict, skip=(), def
     return file.build(known[name], path, table, skip=("type", *skip), defaults=defaults)
 
 
-MEASURED_KEYS = ("type", "label", "duration", "file", "speed", "distance_unit", "height_unit",
-                 "delimiter", "distance_column", "height_column", "max_gap_ratio",
-                 "lateral_offset")
-"""Keys of a ``[[roads]]`` table that reads a measured profile from a ``file``: the reader's
-options of ``Measured.from_csv`` (or, for a .crg file, ``from_crg``'s ``lateral_offset``)."""
+CSV_OPTIONS = ("distance_unit", "height_unit", "delimiter", "distance_column",
+               "height_column", "max_gap_ratio", "encoding")
+"""The options of ``Measured.from_csv`` a ``[[roads]]`` table with a CSV ``file`` may give."""
+CRG_OPTIONS = ("lateral_offset",)
+"""The options of ``Measured.from_crg`` a ``[[roads]]`` table with a .crg ``file`` may give."""
 
 
 def _measured(file: ScenarioFile, path: tuple, table: dict):
     """The measured road of a ``[[roads]]`` table with ``file`` (a CSV or OpenCRG .crg path,
     relative to the scenario's folder) and ``speed`` [m/s]."""
     from .roads import Measured
+    from .scenario_file import named_key
 
-    file.check_keys(path, table, MEASURED_KEYS)
-    name = table["file"]
-    if not isinstance(name, str) or not name.strip():
-        raise file.error(path + ("file",), f"={name!r} must be the path of a profile file")
+    profile = file.relative_file(path + ("file",), table["file"])
+    crg = profile.suffix.lower() == ".crg"
+    options = CRG_OPTIONS if crg else CSV_OPTIONS
+    file.check_keys(path, table, ("type", "label", "duration", "file", "speed", *options))
     if "speed" not in table:
         raise file.error(path, "has no `speed`: give the travel speed in m/s, e.g. 16.7")
-    profile = file.path.parent / name  # an absolute path stays absolute
-    crg = profile.suffix.lower() == ".crg"
-    options = {key: table[key] for key in MEASURED_KEYS[5:] if key in table}
-    if crg and set(options) - {"lateral_offset"}:
-        raise file.error(path + (sorted(set(options) - {"lateral_offset"})[0],),
-                         "is an option of CSV profiles; a .crg file takes only lateral_offset")
-    if not crg and "lateral_offset" in options:
-        raise file.error(path + ("lateral_offset",), "is an option of .crg profiles only")
+    given = {key: table[key] for key in options if key in table}
     try:
         if crg:
-            return Measured.from_crg(profile, table["speed"], **options)
-        return Measured.from_csv(profile, table["speed"], **options)
-    except (ParameterError, OSError) as error:
-        raise file.error(path + ("file",), f"={name!r} is not a road profile: {error}") from None
+            return Measured.from_crg(profile, table["speed"], **given)
+        return Measured.from_csv(profile, table["speed"], **given)
+    except (ParameterError, OSError, TypeError) as error:
+        key = named_key(str(error), {"speed": None, **given}) or "file"
+        raise file.error(path + (key,), f"is refused by the profile reader of "
+                         f"{table['file']!r}: {error}") from None
 
 
 def _car(file: ScenarioFile):
@@ -181,6 +209,8 @@ def _car(file: ScenarioFile):
     from .vehicle import QuarterCar
 
     table = file.table(("car",), required=True)
+    file.check_keys(("car",), table, ["parameter_set", *(f.name for f in
+                                                       dataclasses.fields(QuarterCar))])
     if "parameter_set" not in table:
         return "custom", file.build(QuarterCar, ("car",), table), "", None
     name = file.choice(("car", "parameter_set"), table["parameter_set"], parameter_sets())
@@ -192,7 +222,9 @@ def _car(file: ScenarioFile):
 
 def _labelled(file: ScenarioFile, key: str, kind: str, build):
     """The ``[[key]]`` tables, each built by ``build(path, table)``, with unique labels
-    (default: the type's name, numbered when repeated)."""
+    (default: the type's name, numbered when repeated) whose file names (``slug``) differ."""
+    from .studies.scenario import slug
+
     entries = file.data.get(key)
     if entries is None or entries == []:
         raise file.error((key,), f"is missing: add at least one [[{key}]] table with its "
@@ -211,43 +243,105 @@ def _labelled(file: ScenarioFile, key: str, kind: str, build):
         if label in labels or label in RESERVED_LABELS:
             raise file.error(path + ("label",), f"={label!r} is already taken; give each "
                              f"[[{key}]] its own `label`")
+        taken = {slug(x): x for x in (*labels, *RESERVED_LABELS)}
+        if slug(label) in taken:
+            raise file.error(path + ("label",), f"={label!r} names its files as "
+                             f"{taken[slug(label)]!r} does ({slug(label)!r}): give a label that "
+                             "differs in its letters or digits")
         labels.append(label)
         out.append(build(path, table, label))
     return tuple(out)
 
 
+FIRM_FIELDS = {"Linear": "coefficient", "TwoState": "c_max", "Continuous": "c_max"}
+"""The firm level of each ideal damper, which defaults to the car's nominal coefficient."""
+
+
+def _damper(file: ScenarioFile, path: tuple, table, nominal):
+    """The damper of ``table`` (at ``path``); its firm level (``FIRM_FIELDS``) defaults to the
+    car's nominal coefficient ``nominal`` [N s/m], and must be given for a custom car."""
+    from .catalogue import classes
+
+    if not isinstance(table, dict):
+        raise file.error(path, f"={table!r} must be a table, e.g. "
+                         "damper = { type = \"TwoState\", c_min = 550.0, c_max = 4400.0 }")
+    kind = table.get("type")
+    known = classes("dampers")
+    if kind in known:
+        file.check_keys(path, table, ["type", *(f.name for f in dataclasses.fields(known[kind])
+                                                if f.init)])
+    firm = FIRM_FIELDS.get(kind)
+    defaults = None
+    if firm and firm not in table:
+        if nominal is None:
+            raise file.error(path, f"has no `{firm}`, and a custom car has no nominal damper "
+                             f"to take it from: add e.g. {firm} = 2200.0")
+        defaults = {firm: nominal}
+    return _typed(file, "dampers", path, table, defaults=defaults)
+
+
+def _check_runs(file: ScenarioFile, scenario) -> None:
+    """Plan every run (passive and each law) on every road as ``simulate`` will, so that what
+    the engine refuses (a control period that is not a whole number of steps, a step too large
+    for the car, a batch too large) is refused now, naming the key; and refuse arrays outside
+    the roads, whose cases would be pooled as if they were seeds."""
+    from .control import Passive
+    from .engine.batch import broadcast, plan, time_grid
+    from .studies.scenario import FIGURE_SIGNAL
+
+    settings = scenario.run
+    runs = [(("passive",), "passive", Passive(), scenario.passive)]
+    runs += [(("laws", i), entry.label, entry.law, entry.damper)
+             for i, entry in enumerate(scenario.laws)]
+    for j, road in enumerate(scenario.roads):
+        try:
+            time_grid(road.road, road.duration, settings.dt)
+        except ParameterError as error:
+            raise file.error(("roads", j), f"({road.label}) with [run] dt = {settings.dt:g} s: "
+                             f"{str(error).removeprefix('simulate: ')}") from None
+        cases = broadcast({"road": road.road}).shape
+        for path, label, law, damper in runs:
+            try:
+                shape = plan(scenario.car, damper, law, road.road, duration=road.duration,
+                             dt=settings.dt, signals=[FIGURE_SIGNAL, *settings.histories],
+                             integrator="auto",
+                             initial_state="road" if settings.initial_state == "road"
+                             else None, comfort_weighting=settings.comfort_weighting
+                             ).batch.shape
+            except (ParameterError, IncompatibleComponentsError) as error:
+                raise file.error(path, f"({label}) cannot run on roads[{j + 1}] ({road.label})"
+                                 f" with [run] dt = {settings.dt:g} s: "
+                                 f"{str(error).removeprefix('simulate: ')}") from None
+            if shape != cases:
+                raise file.error(path, f"({label}) makes {int(np.prod(shape))} cases on "
+                                 f"roads[{j + 1}], which has {int(np.prod(cases))}: give arrays "
+                                 "only in [[roads]] (their cases are pooled as seeds), and one "
+                                 "[[laws]] table per value of a car, damper or law parameter")
+
+
 def _comparison(file: ScenarioFile, title: str):
-    from .dampers import Linear
-    from .engine.batch import check_types, time_grid
     from .studies.scenario import ComparisonScenario, LawRun, RoadRun, RunSettings
 
     car_name, car, source, nominal = _car(file)
     run = file.build(RunSettings, ("run",), file.table(("run",)))
-    passive_table = file.table(("passive",))
-    if passive_table:
-        linear = passive_table.get("type", "Linear") == "Linear"
-        if linear and nominal is None and "coefficient" not in passive_table:
-            raise file.error(("passive",), "has no `coefficient`, and a custom car has no "
-                             "nominal damper to take it from: add e.g. coefficient = 2200.0")
-        passive = _typed(file, "dampers", ("passive",), {"type": "Linear", **passive_table},
-                         defaults={"coefficient": nominal} if linear and nominal is not None
-                         else None)
+    if "passive" in file.data:
+        passive = _damper(file, ("passive",), {"type": "Linear", **file.table(("passive",))},
+                          nominal)
     elif nominal is not None:
-        passive = Linear(nominal)
+        passive = _damper(file, ("passive",), {"type": "Linear"}, nominal)
     else:
         raise file.error(("passive",), "is missing: a custom car has no nominal damper; add "
                          "[passive] with e.g. type = \"Linear\" and coefficient = 2200.0")
-    shared = file.table(("damper",))
+    shared = file.data.get("damper")
 
     def law(path, table, label):
         damper_table = table.get("damper", shared)
         damper_path = path + ("damper",) if "damper" in table else ("damper",)
-        if not isinstance(damper_table, dict) or not damper_table:
+        if damper_table is None or damper_table == {}:
             raise file.error(damper_path, "is missing: give the law a damper, as [damper] "
                              "for every law or `damper = { type = ... }` in its table")
-        damper = _typed(file, "dampers", damper_path, damper_table)
         return LawRun(label, _typed(file, "laws", path, table, skip=("label", "damper")),
-                      damper)
+                      _damper(file, damper_path, damper_table, nominal))
 
     def road(path, table, label):
         duration = table.get("duration")
@@ -257,23 +351,19 @@ def _comparison(file: ScenarioFile, title: str):
             raise file.error(path + ("duration",), f"={duration!r} must be a time > 0 [s]")
         if table.get("type") == "Measured" and "file" in table:
             built = _measured(file, path, table)
+        elif table.get("type") == "Measured":  # arrays in the file, or a misspelt `file`
+            from .roads import Measured
+
+            file.check_keys(path, table, ["type", "label", "duration", "file",
+                                          *(f.name for f in dataclasses.fields(Measured))])
+            built = _typed(file, "roads", path, table, skip=("label", "duration"))
         else:
             built = _typed(file, "roads", path, table, skip=("label", "duration"))
         return RoadRun(label, built, None if duration is None else float(duration))
 
-    laws = _labelled(file, "laws", "law", law)
-    roads = _labelled(file, "roads", "road", road)
-    for i, entry in enumerate(laws):
-        try:
-            check_types(car, entry.damper, entry.law, roads[0].road)
-        except (ParameterError, IncompatibleComponentsError) as error:
-            raise file.error(("laws", i), f"({entry.label}) cannot run: "
-                             f"{str(error).removeprefix('simulate: ')}") from None
-    for i, entry in enumerate(roads):
-        try:
-            time_grid(entry.road, entry.duration, run.dt)
-        except ParameterError as error:
-            raise file.error(("roads", i), f"({entry.label}) with [run] dt = {run.dt:g} s: "
-                             f"{str(error).removeprefix('simulate: ')}") from None
-    return ComparisonScenario(title, car_name, car, source, passive, laws, roads, run)
-
+    scenario = ComparisonScenario(title, car_name, car, source, passive,
+                                  _labelled(file, "laws", "law", law),
+                                  _labelled(file, "roads", "road", road), run,
+                                  text=file.text)
+    _check_runs(file, scenario)
+    return scenario

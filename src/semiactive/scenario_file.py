@@ -22,28 +22,59 @@ import typing
 
 from .exceptions import ParameterError
 
-_HEADER = re.compile(r"^\s*(\[\[?)\s*([^\]]+?)\s*\]\]?\s*(?:#.*)?$")
-_KEY = re.compile(r"^\s*([A-Za-z0-9_\-]+(?:\s*\.\s*[A-Za-z0-9_\-]+)*)\s*=")
+_HEADER = re.compile(r"^\s*(\[\[?)\s*([^\]\[]+?)\s*\]\]?\s*(?:#.*)?$")
+_PART = r"(?:[A-Za-z0-9_\-]+|\"[^\"]*\"|'[^']*')"
+_KEY = re.compile(rf"^\s*({_PART}(?:\s*\.\s*{_PART})*)\s*=")
+_STRINGS = re.compile(r'"""|\'\'\'|"(?:[^"\\]|\\.)*"|\'[^\']*\'')
 
 
 def _dotted(text: str) -> tuple[str, ...]:
-    return tuple(part.strip().strip("\"'") for part in text.split("."))
+    return tuple(part.strip().strip("\"'") for part in re.findall(_PART, text))
+
+
+def _open_brackets(line: str, depth: int, quote: str | None):
+    """(bracket depth, open multi-line quote) after ``line``, given those before it; strings
+    and comments are skipped."""
+    position = 0
+    while position < len(line):
+        if quote:
+            end = line.find(quote, position)
+            if end < 0:
+                return depth, quote
+            position, quote = end + 3, None
+            continue
+        match = _STRINGS.match(line, position)
+        if match:
+            if match[0] in ('"""', "'''"):
+                quote = match[0]
+            position = match.end()
+            continue
+        char = line[position]
+        if char == "#":
+            break
+        depth += {"[": 1, "]": -1}.get(char, 0)
+        position += 1
+    return depth, quote
 
 
 def key_lines(text: str) -> dict[tuple, int]:
     """The line (1-based) of every table header and key of the TOML ``text``, by path: a key
-    ``gain`` of the second ``[[laws]]`` is ``("laws", 1, "gain")``. Keys inside inline tables
-    and multi-line values are not listed (their table's or key's line stands for them)."""
+    ``gain`` of the second ``[[laws]]`` is ``("laws", 1, "gain")``. Lines inside a multi-line
+    array or string are not keys or headers; keys inside inline tables are not listed (their
+    table's or key's line stands for them)."""
     lines: dict[tuple, int] = {}
     arrays: dict[tuple, int] = {}
     table: tuple = ()
+    depth, quote = 0, None
     for number, line in enumerate(text.splitlines(), 1):
-        header = _HEADER.match(line)
+        inside = depth > 0 or quote is not None
+        header = None if inside else _HEADER.match(line)
         if header:
+            names = _dotted(header[2])
             path: tuple = ()
-            for part in _dotted(header[2]):
+            for part in names:
                 path += (part,)
-                if path in arrays and (header[1] == "[" or len(path) < len(_dotted(header[2]))):
+                if path in arrays and (header[1] == "[" or len(path) < len(names)):
                     path += (arrays[path],)
             if header[1] == "[[":
                 arrays[path] = arrays.get(path, -1) + 1
@@ -51,9 +82,12 @@ def key_lines(text: str) -> dict[tuple, int]:
             table = path
             lines.setdefault(table, number)
             continue
-        key = _KEY.match(line)
+        key = None if inside else _KEY.match(line)
         if key:
             lines.setdefault(table + _dotted(key[1]), number)
+            depth, quote = _open_brackets(line[key.end():], depth, quote)
+        else:
+            depth, quote = _open_brackets(line, depth, quote)
     return lines
 
 
@@ -69,6 +103,7 @@ class ScenarioFile:
     """A parsed TOML file with the lines of its keys.
 
     path : str or Path - the file [-]
+    text : str - its text, as read [-]
     data : dict - its tables, as tomllib reads them [-]
     """
 
@@ -79,6 +114,7 @@ class ScenarioFile:
         except UnicodeDecodeError as error:
             raise ParameterError(f"{self.path}: is not a UTF-8 text file ({error.reason} at "
                                  f"byte {error.start}); save the scenario as UTF-8") from None
+        self.text = text
         try:
             self.data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as error:
@@ -115,6 +151,18 @@ class ScenarioFile:
         if not isinstance(value, dict):
             raise self.error(path, f"is {value!r}, not a table: write it as [{dotted(path)}]")
         return value
+
+    def relative_file(self, path: tuple, value) -> pathlib.Path:
+        """The file ``value`` (the key at ``path``) names, relative to this file's folder (an
+        absolute path stays absolute); it must exist."""
+        if not isinstance(value, str) or not value.strip():
+            raise self.error(path, f"={value!r} must be the path of a file, relative to the "
+                             "scenario's folder")
+        found = self.path.parent / value
+        if not found.is_file():
+            raise self.error(path, f"={value!r} is not a file (looked for {found}); give a "
+                             "path relative to the scenario's folder")
+        return found
 
     def check_keys(self, path: tuple, table: dict, allowed) -> None:
         """Refuse a key of ``table`` (at ``path``) not in ``allowed``, with a did-you-mean."""
@@ -155,14 +203,14 @@ class ScenarioFile:
         try:
             return cls(**values)
         except ParameterError as error:
-            key = _named_key(str(error), given)
+            key = named_key(str(error), given)
             raise self.error(path + ((key,) if key else ()),
                              f"is refused by {cls.__name__}: {error}") from None
         except TypeError as error:  # a required field left out, or a value of the wrong kind
             raise self.error(path, f"is refused by {cls.__name__}: {error}") from None
 
 
-def _named_key(message: str, values: dict):
+def named_key(message: str, values: dict):
     """The first key of ``values`` that ``message`` names as `key`, else None."""
     named = re.findall(r"`(\w+)`", message)
     return next((name for name in named if name in values), None)

@@ -66,7 +66,13 @@ def _names() -> list[str]:
 
 
 def _values(section: dict, units: dict, where: str, keep=()) -> dict:
+    """The values of ``section``, every key of ``units`` given in its unit (``keep``: other
+    keys allowed, not values)."""
     check_keys(where, section, [*units, *keep])
+    missing = [key for key in units if key not in section]
+    if missing:
+        raise ParameterError(f"{where}: `{missing[0]}` is missing; give it as "
+                             f"{{ value = ..., unit = {units[missing[0]]!r} }}")
     values = {}
     for key, entry in section.items():
         if key in keep:
@@ -94,10 +100,11 @@ def _read(name: str) -> dict:
     return data
 
 
-def hydraulic_values(name: str) -> dict:
-    """The ``[hydraulic]`` values of the parameter set ``name`` (``HYDRAULIC_UNITS``), without
-    building its car: what ``dampers.Hydraulic`` takes its defaults from [SI]."""
-    section = _read(name).get("hydraulic")
+def hydraulic_values(name: str, data: dict | None = None) -> dict:
+    """The ``[hydraulic]`` values of the parameter set ``name`` (``HYDRAULIC_UNITS``; from its
+    tables ``data`` when read already), without building its car: what ``dampers.Hydraulic``
+    takes its defaults from [SI]."""
+    section = (_read(name) if data is None else data).get("hydraulic")
     if section is None:
         raise ParameterError(f"parameter set {name!r} has no [hydraulic] damper; choose one "
                              "that has (goszczak2020)")
@@ -113,7 +120,7 @@ def load(name: str) -> ParameterSet:
     damping = _values(data["damper"], _DAMPER_UNITS, where + " [damper]")["coefficient"]
     soft = (_values(data["semi_active"], _SEMI_ACTIVE_UNITS, where + " [semi_active]")
             ["soft_damping"] if "semi_active" in data else None)
-    hydraulic = hydraulic_values(name) if "hydraulic" in data else None
+    hydraulic = hydraulic_values(name, data) if "hydraulic" in data else None
     return ParameterSet(name, data["title"], data["source"], data.get("doi", ""), car,
                         float(damping), None if soft is None else float(soft), hydraulic,
                         data.get("hydraulic", {}).get("source", ""))

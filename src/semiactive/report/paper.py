@@ -65,7 +65,7 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
                 ride: RideSettings | None = None,
                 comparison: compare.CompareSettings | None = None,
                 progress: Progress | None = None,
-                title: str = "The seed study reproduced", scenario_file=None) -> dict:
+                title: str = "The seed study reproduced", scenario=None) -> dict:
     """Run the seed study and write figures, metrics.json and report.html into ``out_dir``.
 
     out_dir : str or Path - output folder (created if missing)
@@ -76,8 +76,8 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
         `semiactive compare` (about a minute, most of it the reference-solver checks)
     progress : Progress - announces the four stages; None: silent
     title : str - the report's title (a scenario file's ``title``) [-]
-    scenario_file : str, Path or None - the scenario file the study was run from, quoted in
-        the report; None when it came from the command line's options [-]
+    scenario : (str, str) or None - (file name, text) of the scenario file the study was run
+        from, quoted in the report; None when it came from the command line's options [-]
     """
     settings = settings or study.SeedSettings()
     progress = progress or Progress.silent()
@@ -119,7 +119,7 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
     (out / "metrics.json").write_text(json.dumps(metrics, indent=2))
     page = html.page(title,
                      _ideal_parts(metrics, settings, paths) + hydraulic_parts + ride_parts
-                     + compare_parts + _scenario_parts(scenario_file) + provenance_part({
+                     + compare_parts + _scenario_parts(scenario) + provenance_part({
                          "ideal dampers": metrics["settings"],
                          "hydraulic damper": hydraulic_metrics["hydraulic_settings"],
                          "ride": ride_metrics["settings"],
@@ -128,13 +128,12 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
     return {"metrics": metrics, "files": {k: str(v) for k, v in paths.items()}}
 
 
-def _scenario_parts(scenario_file) -> list[str]:
-    """The scenario file quoted, when the study was run from one."""
-    if scenario_file is None:
+def _scenario_parts(scenario) -> list[str]:
+    """The scenario file (name, text) quoted, when the study was run from one."""
+    if scenario is None:
         return []
-    path = pathlib.Path(scenario_file)
-    return [html.section(f"The scenario file ({path.name})"),
-            html.preformatted(path.read_text(encoding="utf-8-sig"))]
+    name, text = scenario
+    return [html.section(f"The scenario file ({name})"), html.preformatted(text)]
 
 
 def _ideal_runs(settings, out):

@@ -8,7 +8,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import pathlib
-import re
 
 import matplotlib
 
@@ -18,7 +17,8 @@ import numpy as np
 
 from .. import __version__
 from ..plotting import save_figure
-from ..studies.scenario import FIGURE_SIGNAL, ScenarioResult
+from ..studies.change import EQUAL_WITHIN
+from ..studies.scenario import FIGURE_SIGNAL, ScenarioResult, slug
 from . import html, jsonable
 from .provenance import provenance_part
 
@@ -30,11 +30,6 @@ times passive does not flatten the other metrics' bars [%]."""
 COLOURS = ("tab:red", "tab:blue", "tab:green", "tab:orange", "tab:purple", "tab:brown",
            "tab:pink", "tab:olive", "tab:cyan")
 """Colours of the laws, in the scenario's order (passive is grey)."""
-
-
-def slug(label: str) -> str:
-    """``label`` as a file name part: lower case, runs of other characters as one "_"."""
-    return re.sub(r"[^a-z0-9]+", "_", label.lower()).strip("_") or "run"
 
 
 def _colour(i: int) -> str:
@@ -181,7 +176,8 @@ def write_scenario(out_dir, result: ScenarioResult, scenario_file) -> dict:
         f"against the passive damper {scenario.passive!r} on {len(scenario.roads)} roads, "
         f"with {car}. Step {scenario.run.dt:g} s, {scenario.run.initial_state} start; metrics "
         f"pooled over the cases of a road as seeds are (RMS as RMS, VDV as the fourth-power "
-        f"mean, peaks as maxima); a change within 0.05 % is counted as equal. Computed in "
+        f"mean, peaks as maxima); a change within {EQUAL_WITHIN:g} % is counted as equal. "
+        f"Computed in "
         f"{result.elapsed:.1f} s.")]
     parts.append(html.table(["law", "on the damper"],
                             [[law.label, f"{law.law!r} on {law.damper!r}"]
@@ -193,7 +189,7 @@ def write_scenario(out_dir, result: ScenarioResult, scenario_file) -> dict:
             f"Histories of {', '.join(scenario.run.histories)} for every run: "
             f"{', '.join(histories)}."))
     parts += [html.section("The scenario file"),
-              html.preformatted(pathlib.Path(scenario_file).read_text(encoding="utf-8-sig"))]
+              html.preformatted(scenario.text)]
     parts += provenance_part(settings)
     (out / "report.html").write_text(html.page(scenario.title, parts, out))
     return metrics

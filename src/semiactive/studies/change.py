@@ -1,6 +1,8 @@
 """The one passive-vs-controlled comparison: a metric's change against the passive run of the
-same car and road, and its verdict. Every study and report part that compares a law with
-passive uses these (``compare``, ``control_timing``, ``ride``, ``scenario``)."""
+same car and road (``percent_change``, used by every study: ``compare``, ``control_timing``,
+``ride``, ``hydraulic_seed``, ``scenario``), and a metric's verdict (``versus_passive``, the
+scenario study's). The compare study's table judges a law by the sign of its change over a
+group of roads (``compare.Finding``), a stricter rule for a different question."""
 
 from __future__ import annotations
 
@@ -22,6 +24,11 @@ def percent_change(value, reference):
         return np.where(reference != 0, 100.0 * (value / reference - 1.0), np.nan)
 
 
+def percent(value: float, reference: float) -> float:
+    """``percent_change`` of one value, as a float [%]."""
+    return float(percent_change(value, reference))
+
+
 @dataclass(frozen=True)
 class MetricChange:
     """One metric of a controlled run against the passive run, lower being better.
@@ -31,8 +38,10 @@ class MetricChange:
     passive : float - the passive run's value [unit]
     controlled : float - the controlled run's value [unit]
     change : float - 100 (controlled / passive - 1); NaN where passive is 0 [%]
-    verdict : str - "better" (change < -EQUAL_WITHIN), "worse" (> EQUAL_WITHIN), "equal", or
-        "undefined" (no finite change) [-]
+    verdict : str - "better" (change < -EQUAL_WITHIN), "worse" (> EQUAL_WITHIN) or "equal";
+        where passive is 0 (no lift-off, say) the change is NaN and the verdict follows the
+        sign of the controlled value ("equal" when it is 0 too); "undefined" where a value is
+        not finite [-]
     """
 
     metric: str
@@ -50,8 +59,14 @@ def versus_passive(passive: Mapping, controlled: Mapping,
     out = []
     for name, unit in units.items():
         change = float(percent_change(controlled[name], passive[name]))
-        verdict = ("undefined" if not math.isfinite(change) else "better"
-                   if change < -EQUAL_WITHIN else "worse" if change > EQUAL_WITHIN else "equal")
+        if not (math.isfinite(controlled[name]) and math.isfinite(passive[name])):
+            verdict = "undefined"
+        elif passive[name] == 0:
+            verdict = ("worse" if controlled[name] > 0 else "better" if controlled[name] < 0
+                       else "equal")
+        else:
+            verdict = ("better" if change < -EQUAL_WITHIN else "worse" if change > EQUAL_WITHIN
+                       else "equal")
         out.append(MetricChange(name, unit, float(passive[name]), float(controlled[name]),
                                 change, verdict))
     return tuple(out)

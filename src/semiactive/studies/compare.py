@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import control, dampers, roads
+from .. import control, dampers, iso8608, roads
 from .._validation import check_choice
 from ..exceptions import ParameterError
 from ..parameter_sets import load, parameter_sets
@@ -128,6 +128,7 @@ class CompareSettings:
         if not isinstance(self.seed_range_row, bool):
             raise ParameterError(f"{owner}: `seed_range_row`={self.seed_range_row!r} must be "
                                  "True or False")
+        iso8608.check_road_class(owner, self.road_class)
         object.__setattr__(self, "speeds", ride._speeds(owner, self.speeds))
         kmh = [round(v / KMH) for v in self.speeds]
         if len(set(kmh)) != len(kmh):

@@ -16,6 +16,7 @@ from .._validation import check_number
 from ..exceptions import ParameterError
 from ..parameter_sets import load
 from ..simulate import simulate
+from .change import percent
 
 SEED = load("goszczak2020")
 """The seed's cited parameter set: its car, passive damper (the firm level) and the soft level
@@ -83,10 +84,6 @@ def run_cases(settings: SeedSettings) -> dict:
     }
 
 
-def _change(new, old):
-    return 100.0 * (new / old - 1.0)
-
-
 def _window_metrics(passive, semi, mask):
     row = {}
     for signal in ("body_acceleration", "body_displacement"):
@@ -96,7 +93,7 @@ def _window_metrics(passive, semi, mask):
                          ("rms", lambda a: float(np.sqrt(np.mean(a * a))))):
             row[f"{signal}_{stat}_passive"] = fn(p)
             row[f"{signal}_{stat}_semi_active"] = fn(s)
-            row[f"{signal}_{stat}_change_percent"] = _change(fn(s), fn(p))
+            row[f"{signal}_{stat}_change_percent"] = percent(fn(s), fn(p))
     return row
 
 

@@ -26,7 +26,7 @@ from semiactive._validation import check_choice, check_number
 from semiactive.exceptions import ParameterError
 
 from . import goszczak2020 as seed
-from .change import percent_change
+from .change import percent
 
 CURVE_SPEEDS = (0.1, 1.0, 2.0)
 """Speeds at which force ratios to the linear damper are reported [m/s]."""
@@ -218,11 +218,6 @@ def _summary(result, case=0) -> dict:
     return {key: float(result.summary[key][case]) for key in PASSIVE_METRICS}
 
 
-def _change(new, old) -> float:
-    """``change.percent_change`` of one value [%]."""
-    return float(percent_change(new, old))
-
-
 def passive_comparison(settings: seed.SeedSettings | None = None,
                        hydraulic: HydraulicSettings | None = None) -> dict:
     """Seed Figs. 9-10: passive runs (the Passive controller keeps the bypass closed) of the
@@ -258,7 +253,7 @@ def passive_comparison(settings: seed.SeedSettings | None = None,
         out["results"][name] = runs
         out["metrics"][name] = {k: _summary(r) for k, r in runs.items()}
         base = out["metrics"][name]["linear"]
-        out["changes"][name] = {k: {m: _change(v[m], base[m]) for m in PASSIVE_METRICS}
+        out["changes"][name] = {k: {m: percent(v[m], base[m]) for m in PASSIVE_METRICS}
                                 for k, v in out["metrics"][name].items()}
         out["diagnostics"] += [f"{name}/{k}: {d}" for k, r in runs.items() for d in r.diagnostics]
     return out
@@ -303,12 +298,12 @@ def bypass_comparison(settings: seed.SeedSettings | None = None,
                 "open": _run(car, held_open, sa.control.Passive(), road, settings, signals=keep)}
         out["results"][name] = runs
         out["metrics"][name] = {k: _summary(r) for k, r in runs.items()}
-        out["changes"][name] = {m: _change(out["metrics"][name]["open"][m],
+        out["changes"][name] = {m: percent(out["metrics"][name]["open"][m],
                                            out["metrics"][name]["closed"][m])
                                 for m in PASSIVE_METRICS}
         reference = _summary(_run(car, open_linear, sa.control.Passive(), road, settings,
                                   signals=[]))
-        out["open_vs_linear"][name] = {m: _change(out["metrics"][name]["open"][m], reference[m])
+        out["open_vs_linear"][name] = {m: percent(out["metrics"][name]["open"][m], reference[m])
                                        for m in PASSIVE_METRICS}
         if name == "chirp":
             switched = _run(car, held_open, sa.control.SignSwitching(), road, settings,
@@ -463,7 +458,7 @@ def valve_time_study(settings: seed.SeedSettings | None = None,
             values = metrics(result, i, semi_jerk[name])
             for key, value in values.items():
                 row[f"{name}_{key}"] = value
-                row[f"{name}_{key}_change_percent"] = _change(value, base[name][key])
+                row[f"{name}_{key}_change_percent"] = percent(value, base[name][key])
         claim = claim_summary(passive, semi.case(i), chirp, settings.band_width, f_body)
         claims[float(tau)] = claim
         row["claim"] = claim["verdict"]

@@ -11,12 +11,14 @@ metrics and, per law, its metrics and each metric's change and verdict against p
 
 from __future__ import annotations
 
+import re
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .._validation import check_choice, check_number
+from ..metrics import WEIGHTINGS
 from ..control.base import Controller
 from ..dampers import Damper
 from ..exceptions import ParameterError
@@ -34,8 +36,6 @@ HISTORY_FORMATS = ("netcdf", "csv")
 dimension) or CSV (one file per road and run)."""
 FIGURE_SIGNAL = "body_acceleration"
 """The signal the report draws for every run (kept whatever ``histories`` asks)."""
-WEIGHTINGS = ("Wk", "Wd", "Wf")
-"""ISO 2631-1 weightings of the comfort metrics a_w and VDV."""
 
 
 @dataclass(frozen=True)
@@ -123,6 +123,7 @@ class ComparisonScenario:
     laws : tuple of LawRun - the controlled runs [-]
     roads : tuple of RoadRun - the roads [-]
     run : RunSettings - step, start, metrics and histories [-]
+    text : str - the scenario file as it was read, quoted in the report [-]
     """
 
     title: str
@@ -133,6 +134,7 @@ class ComparisonScenario:
     laws: tuple
     roads: tuple
     run: RunSettings = field(default_factory=RunSettings)
+    text: str = ""
 
     @property
     def units(self) -> dict[str, str]:
@@ -223,6 +225,11 @@ class ScenarioResult:
                                     for metric in self.scenario.run.metrics}}
                           for road in self.roads],
                 "elapsed_seconds": self.elapsed}
+
+
+def slug(label: str) -> str:
+    """``label`` as a file name part: lower case, runs of other characters as one "_"."""
+    return re.sub(r"[^a-z0-9]+", "_", label.lower()).strip("_") or "run"
 
 
 def _pooled_metrics(result, names) -> dict[str, float]:
