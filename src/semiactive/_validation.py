@@ -169,11 +169,17 @@ def check_fields(component, rules) -> None:
     check_shapes(owner, component, component.batch_fields)
 
 
-def _closest(value, choices: list) -> str:
-    """"; did you mean X?" for the choice closest to ``value`` (same letters first), or ""."""
+def closest_choice(value, choices: list) -> str | None:
+    """The choice closest to ``value`` (one differing only in case first), or None."""
     close = [c for c in choices if c.lower() == str(value).lower()] or \
         difflib.get_close_matches(str(value), choices, n=1)
-    return f"; did you mean {close[0]!r}?" if close else ""
+    return close[0] if close else None
+
+
+def _closest(value, choices: list) -> str:
+    """"; did you mean X?" for the choice closest to ``value`` (``closest_choice``), or ""."""
+    close = closest_choice(value, choices)
+    return f"; did you mean {close!r}?" if close else ""
 
 
 def check_choice(owner: str, name: str, value, choices: Iterable[str]) -> str:
@@ -198,10 +204,8 @@ def check_keys(owner: str, given: Iterable[str], allowed: Iterable[str]) -> None
     allowed = list(allowed)
     for key in given:
         if key not in allowed:
-            close = difflib.get_close_matches(key, allowed, n=1)
-            suggestion = f"; did you mean {close[0]!r}?" if close else ""
-            raise ParameterError(
-                f"{owner}: unknown key {key!r}{suggestion} (allowed: {', '.join(allowed)})")
+            raise ParameterError(f"{owner}: unknown key {key!r}{_closest(key, allowed)} "
+                                 f"(allowed: {', '.join(allowed)})")
 
 
 def check_whole_steps(owner: str, name: str, dt: float, durations: dict) -> None:

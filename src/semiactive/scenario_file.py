@@ -13,13 +13,13 @@ The layout of a scenario and what each table means are in ``semiactive.scenario`
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import pathlib
 import re
 import tomllib
 import types
 import typing
 
+from ._validation import _closest, closest_choice
 from .exceptions import ParameterError
 
 _HEADER = re.compile(r"^\s*(\[\[?)\s*([^\]\[]+?)\s*\]\]?\s*(?:#.*)?$")
@@ -139,9 +139,9 @@ class ScenarioFile:
         space = "" if problem.startswith("=") else " "
         return ParameterError(f"{self.where(path)}{space}{problem}")
 
-    def table(self, path: tuple, data: dict | None = None, required: bool = False) -> dict:
+    def table(self, path: tuple, required: bool = False) -> dict:
         """The table at ``path`` (``{}`` when absent and not ``required``)."""
-        value = self.data if data is None else data
+        value = self.data
         for part in path:
             value = value.get(part) if isinstance(value, dict) else value[part]
             if value is None:
@@ -169,8 +169,8 @@ class ScenarioFile:
         allowed = list(allowed)
         for key in table:
             if key not in allowed:
-                close = difflib.get_close_matches(key, allowed, n=1)
-                hint = f"did you mean {close[0]!r}? " if close else ""
+                close = closest_choice(key, allowed)
+                hint = f"did you mean {close!r}? " if close else ""
                 raise self.error(path + (key,), f"is not a key here: {hint}(allowed: "
                                  f"{', '.join(allowed)})")
 
@@ -179,9 +179,8 @@ class ScenarioFile:
         choices = list(choices)
         if value in choices:
             return value
-        close = difflib.get_close_matches(str(value), choices, n=1)
-        hint = f"; did you mean {close[0]!r}?" if close else ""
-        raise self.error(path, f"={value!r} is not one of {', '.join(choices)}{hint}")
+        raise self.error(path, f"={value!r} is not one of {', '.join(choices)}"
+                         f"{_closest(value, choices)}")
 
     def build(self, cls, path: tuple, table: dict, skip=(), defaults=None):
         """``cls`` built from ``table`` (at ``path``), every key checked against its fields
