@@ -6,6 +6,8 @@ nav:
   - Getting started: index.md
   - Guides:
       - Scenario files: scenarios.md
+      - Sweeps, resumable and distributed: sweeps.md
+      - Optimising comfort and road holding: optimize.md
       - How to choose a control law: choosing_a_law.md
       - The engine, and extending it: engine.md
       - Inputs, errors and warnings: inputs.md

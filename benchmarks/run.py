@@ -17,6 +17,7 @@ from gamt_sweep import bench as bench_gamt_sweep
 from engine import bench_engine, bench_roads_and_dampers
 from laws import bench_contract, bench_laws
 from profile_file import bench as bench_profile_file
+from sweeps import bench as bench_sweeps
 
 DT = 1e-3
 DURATION = 10.0
@@ -115,7 +116,7 @@ def _cpu_name():
 def main():
     results = [bench_engine(), bench_roads_and_dampers(), bench_contract(), bench_laws(),
                bench_seed_batch(), bench_hydraulic_batch(), bench_gamt_sweep(),
-               bench_profile_file()]
+               bench_profile_file(), *bench_sweeps()]
     print(f"CPU: {_cpu_name()}")
     for r in results:
         print(r["name"])

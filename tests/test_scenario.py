@@ -207,9 +207,11 @@ def test_the_scenario_report_stands_alone(small):
 
 
 @pytest.mark.parametrize("name", sorted(p.name for p in EXAMPLES.glob("*.toml")
-                                        if p.name != "seed.toml"))
+                                        if p.name != "seed.toml"
+                                        and not p.name.startswith(("sweep_", "optimize_"))))
 def test_every_example_runs(name, tmp_path):
-    """(seed.toml is run whole by tests/test_cli.py against the reference metrics)"""
+    """(seed.toml is run whole by tests/test_cli.py against the reference metrics; the sweep
+    and optimisation files by tests/test_sweep.py and tests/test_optimize.py)"""
     code, stdout, stderr = run(["run", str(EXAMPLES / name), "--out", str(tmp_path / "out"),
                                 "--quiet"])
     assert code == 0, stderr

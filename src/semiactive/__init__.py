@@ -33,8 +33,8 @@ __version__ = "0.1.0"
 
 __all__ = [
     "QuarterCar", "parameter_set", "parameter_sets", "gamt", "damping_for_gamt", "simulate",
-    "Result", "chambers", "control", "dampers", "hydraulics", "indicators", "iso8608", "metrics",
-    "roads",
+    "Result", "Scenario", "sweep", "optimize", "chambers", "control", "dampers", "hydraulics",
+    "indicators", "iso8608", "metrics", "roads",
     "ParameterError", "IncompatibleComponentsError", "UnknownKeyError",
     "SimulationError", "SemiactiveWarning", "__version__",
 ]
@@ -46,7 +46,9 @@ _SUBMODULES = ("chambers", "control", "dampers", "hydraulics", "indicators", "is
 the package always loaded)."""
 _DEFINED_IN = {"QuarterCar": "vehicle", "gamt": "vehicle", "damping_for_gamt": "vehicle",
                "parameter_set": "parameter_sets", "parameter_sets": "parameter_sets",
-               "simulate": "simulate", "Result": "result", "keyed_numba_cache": "_compiled"}
+               "simulate": "simulate", "Result": "result", "keyed_numba_cache": "_compiled",
+               "Scenario": "studies.sweep", "sweep": "studies.sweep",
+               "optimize": "studies.optimize"}
 """Names of the package defined in a submodule, with that submodule."""
 _SHADOWED = ("simulate", "parameter_sets")
 """Submodules whose name the package gives to the function they define."""

@@ -1,4 +1,5 @@
-"""Command line: `semiactive paper`, `compare`, `run FILE.toml` (each `--out DIR`) and `list`.
+"""Command line: `semiactive paper`, `compare`, `run FILE.toml`, `sweep FILE.toml`, `optimize
+FILE.toml` (each `--out DIR`) and `list`.
 
 Every option is checked before any work; a bad one ends the command with one line on stderr
 naming the option, the value, the rule and a fix, and exit code 2. The ranges come first and
@@ -83,6 +84,10 @@ COMPARE_RANGES = {
                           "above it", "2", open_low=True),
 }
 """Ranges of the numeric options of `compare` (``--speeds``: of each speed)."""
+WORKERS = Range(1, 256, "-", "worker processes of a local cluster", "2")
+"""Range of `sweep --workers`."""
+STORE = "store"
+"""Sub-folder of a sweep's output folder holding its finished chunks."""
 
 
 def check_range(command: str, option: str, value, rule: Range):
@@ -255,6 +260,84 @@ def _run(args) -> int:
     return 0
 
 
+def check_scale_options(command: str, args) -> None:
+    """Refuse `--workers` with `--scheduler`, and a number of workers out of ``WORKERS``."""
+    if args.workers is not None and args.scheduler is not None:
+        raise ParameterError(f"{command}: give `--workers` (a local cluster) or `--scheduler` "
+                             "(a running one), not both")
+    if args.workers is not None:
+        check_range(command, "--workers", args.workers, WORKERS)
+
+
+def _sweep(args) -> int:
+    command = "sweep"
+    check_readable_file(command, "FILE", args.file, "give the path of a sweep file (TOML), "
+                        "e.g. examples/sweep_gamt.toml")
+    folder = _output.check_folder_name(f"{command}: `--out`", args.out)
+    resuming = (folder / STORE / "sweep.json").is_file()
+    if not resuming:
+        _output.check_folder(f"{command}: `--out`", args.out)  # before the heavy imports
+    check_scale_options(command, args)
+
+    from .studies.sweep import Store, run_sweep, save
+    from .sweep_file import load_sweep
+
+    spec = load_sweep(args.file)
+    plan = spec.plan
+    if resuming:
+        Store(folder / STORE, plan)  # refuses the store of another sweep, changing nothing
+    else:
+        claim_folder(command, args)
+    progress = Progress(0, quiet=args.quiet)
+    dataset = run_sweep(plan, store=folder / STORE, workers=args.workers,
+                        scheduler=args.scheduler, progress=progress.cases)
+    dataset.attrs["title"] = spec.title
+    dataset.attrs["sweep_file"] = spec.text
+    save(dataset, folder / "sweep.nc")
+    dataset.drop_attrs().to_dataframe().to_csv(folder / "sweep.csv")
+    from .report.sweep_figures import fig_sweep
+
+    figure = fig_sweep(dataset, folder / "sweep.png")
+    _output.record(folder, args.command_line, __version__)
+    print(f"wrote {args.out}/sweep.nc, sweep.csv{' and sweep.png' if figure else ''}: "
+          f"{plan.size:,} cases x {len(plan.metrics)} metrics")
+    for key in plan.metrics:
+        values = dataset[key]
+        best = values.where(values == values.min(), drop=True)
+        where = ", ".join(f"{name} = {best[name].values.flat[0]}" for name in plan.parameters)
+        print(f"lowest {key}: {float(values.min()):.4g} {values.attrs['units']} at {where}")
+    return 0
+
+
+def _optimize(args) -> int:
+    command = "optimize"
+    check_readable_file(command, "FILE", args.file, "give the path of an optimisation file "
+                        "(TOML), e.g. examples/optimize_skyhook.toml")
+    _output.check_folder(f"{command}: `--out`", args.out)  # before the heavy imports
+    check_scale_options(command, args)
+
+    from .optimize_file import load_optimization
+    from .report.optimize_figures import write_optimization
+    from .studies.optimize import solve, stages
+
+    spec = load_optimization(args.file)
+    claim = claim_folder(command, args)
+    progress = Progress(stages(spec.problem) + 1, quiet=args.quiet)
+    result = solve(spec.problem, workers=args.workers, scheduler=args.scheduler,
+                   progress=progress)
+    with progress.stage("figure, data and report"):
+        metrics = write_optimization(claim.folder, result, spec)
+    _output.record(claim.folder, args.command_line, __version__)
+    print(f"wrote {args.out}/report.html, front.png, front.nc, front.csv, candidates.nc and "
+          f"metrics.json ({result.elapsed:.0f} s)")
+    print(f"{metrics['evaluated']} candidates in {result.batches} batches, "
+          f"{metrics['feasible']} feasible, {len(metrics['front'])} on the front")
+    ranges = metrics["front_dominates_passive"]["gamt_ranges"]
+    print("the front dominates the passive curve at GAMT "
+          + (", ".join(f"{a:.3g}-{b:.3g}" for a, b in ranges) if ranges else "nowhere"))
+    return 0
+
+
 def _list(args) -> int:
     from .catalogue import listing
 
@@ -353,6 +436,16 @@ def _output_options(command: argparse.ArgumentParser, folder: str) -> None:
                               "terminal either)")
 
 
+def _scale_options(command: argparse.ArgumentParser, what: str) -> None:
+    """`--workers` and `--scheduler`: where ``what`` (the chunks, each generation) runs."""
+    command.add_argument("--workers", type=int, default=None,
+                         help=f"run {what} on a local dask.distributed cluster of N worker "
+                              "processes (loopback only)")
+    command.add_argument("--scheduler", default=None,
+                         help=f"run {what} on a running dask scheduler at this address, e.g. "
+                              "tcp://10.0.0.5:8786")
+
+
 def parser() -> argparse.ArgumentParser:
     """The parser of the command line."""
     top = _Parser(prog="semiactive", description=__doc__.split("\n", 1)[0])
@@ -405,6 +498,21 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("file", help="the scenario file, e.g. examples/seed.toml")
     _output_options(run, "results/run")
     run.set_defaults(run=_run)
+    swept = commands.add_parser("sweep", help="run a sweep file (TOML): one scenario over "
+                                "a grid or a list of cases, into sweep.nc; resumes where it "
+                                "stopped; see docs/sweeps.md")
+    swept.add_argument("file", help="the sweep file, e.g. examples/sweep_gamt.toml")
+    _scale_options(swept, "the chunks")
+    _output_options(swept, "results/sweep")
+    swept.set_defaults(run=_sweep)
+    optimized = commands.add_parser("optimize", help="optimise damper and law parameters for "
+                                    "comfort and road holding (NSGA-II) as an optimisation "
+                                    "file (TOML) describes; see docs/optimize.md")
+    optimized.add_argument("file", help="the optimisation file, e.g. "
+                           "examples/optimize_skyhook.toml")
+    _scale_options(optimized, "each generation")
+    _output_options(optimized, "results/optimize")
+    optimized.set_defaults(run=_optimize)
     listed = commands.add_parser("list", help="the parameter sets, roads, dampers and laws, "
                                  "with their parameters, units and sources")
     listed.add_argument("kind", nargs="?", default=None,

@@ -60,3 +60,26 @@ class Progress:
     def _write(self, text: str, end: str = "\n") -> None:
         if self.enabled:
             print(text, end=end, file=self.stream, flush=True)
+
+    def cases(self, done: int, total: int, computed: int, elapsed: float) -> None:
+        """Show a long computation's bar (``progress_line``) in place; a newline at the end."""
+        self._write(progress_line(done, total, computed, elapsed),
+                    end="\n" if done >= total else "\r")
+
+
+BAR_WIDTH = 24
+"""Characters of a progress bar [-]."""
+
+
+def progress_line(done: int, total: int, computed: int, elapsed: float) -> str:
+    """A bar with the cases done, the time taken and the time left, e.g.
+    ``[#########---------------]  40 % 4,000/10,000 cases, 12 s, about 18 s left``; the time
+    left extrapolates this call's rate (``computed`` cases in ``elapsed`` s: cases found done
+    in a store cost nothing)."""
+    share = done / total if total else 1.0
+    filled = round(share * BAR_WIDTH)
+    line = (f"[{'#' * filled}{'-' * (BAR_WIDTH - filled)}] {100 * share:3.0f} % "
+            f"{done:,}/{total:,} cases, {elapsed:.0f} s")
+    if 0 < computed and done < total:
+        line += f", about {elapsed / computed * (total - done):.0f} s left"
+    return line

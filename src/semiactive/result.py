@@ -21,7 +21,8 @@ class Summary(Mapping):
     "mean", "rms" and "peak", max |x|), plus "dynamic_tyre_load_ratio" (RMS dynamic tyre load
     over the static load), "tyre_lift_off_share" (share of samples with no tyre load) and,
     with a comfort weighting, "weighted_body_acceleration_rms" (ISO 2631-1 a_w) and
-    "weighted_body_acceleration_vdv"; ``units[key]`` gives the unit.
+    "weighted_body_acceleration_vdv"; ``units[key]`` gives the unit. Every metric covers the
+    run after its warm-up (``Result.provenance["warm_up"]`` [s], 0 for the whole run).
     """
 
     def __init__(self, values: dict):
@@ -57,7 +58,9 @@ class Result:
     summary : Summary - RMS and peak of the main signals per case
     coords : dict - per-case values of the swept (array) parameters, "component.field"
     batch_shape : tuple - broadcast shape of the swept parameters (cases are its flattening)
-    provenance : dict - version, method, step and the components of the run
+    provenance : dict - version, method, integrator, step "dt" [s], "duration" [s], "warm_up"
+        (the first seconds the summary leaves out [s]), the control and the components of
+        the run
     diagnostics : list of str - trouble the run met (e.g. a damper table overrun), each with
         what to do about it; empty when all went well
     """

@@ -286,7 +286,7 @@ def _check_runs(file: ScenarioFile, scenario) -> None:
     for the car, a batch too large) is refused now, naming the key; and refuse arrays outside
     the roads, whose cases would be pooled as if they were seeds."""
     from .control import Passive
-    from .engine.batch import broadcast, plan, time_grid
+    from .engine.batch import broadcast, plan, time_grid, warm_up_steps
     from .studies.scenario import FIGURE_SIGNAL
 
     settings = scenario.run
@@ -295,9 +295,15 @@ def _check_runs(file: ScenarioFile, scenario) -> None:
              for i, entry in enumerate(scenario.laws)]
     for j, road in enumerate(scenario.roads):
         try:
-            time_grid(road.road, road.duration, settings.dt)
+            dt, time = time_grid(road.road, road.duration, settings.dt)
         except ParameterError as error:
             raise file.error(("roads", j), f"({road.label}) with [run] dt = {settings.dt:g} s: "
+                             f"{str(error).removeprefix('simulate: ')}") from None
+        try:
+            warm_up_steps(settings.warm_up, dt, time)
+        except ParameterError as error:
+            raise file.error(("run", "warm_up"), f"={settings.warm_up:g} s cannot be the "
+                             f"warm-up of roads[{j + 1}] ({road.label}): "
                              f"{str(error).removeprefix('simulate: ')}") from None
         cases = broadcast({"road": road.road}).shape
         for path, label, law, damper in runs:
@@ -306,8 +312,8 @@ def _check_runs(file: ScenarioFile, scenario) -> None:
                              dt=settings.dt, signals=[FIGURE_SIGNAL, *settings.histories],
                              integrator="auto",
                              initial_state="road" if settings.initial_state == "road"
-                             else None, comfort_weighting=settings.comfort_weighting
-                             ).batch.shape
+                             else None, comfort_weighting=settings.comfort_weighting,
+                             warm_up=settings.warm_up).batch.shape
             except (ParameterError, IncompatibleComponentsError) as error:
                 raise file.error(path, f"({label}) cannot run on roads[{j + 1}] ({road.label})"
                                  f" with [run] dt = {settings.dt:g} s: "

@@ -78,10 +78,12 @@ STREAMED: dict[str, tuple[str, str, str, str, str]] = {
         "weighted * weighted * weighted * weighted", "sum", "(total * dt) ** 0.25"),
 }
 """Metrics beyond the signal statistics: unit, meaning, the per-sample term, its reduction
-("sum", or "max" for a term >= 0: it starts from 0) and the final expression of the reduced ``total``. Terms read the signals by
-name, ``weighted`` (the body acceleration through the ISO 2631-1 weighting of the run) and
-``static_load`` [N]; final expressions read ``total``, ``n`` (samples), ``dt`` [s] and
-``static_load``. The kernel compiles both, ``metrics_of_histories`` evaluates them on arrays."""
+("sum", or "max" for a term >= 0: it starts from 0) and the final expression of the reduced
+``total``. Terms read the signals by name, ``weighted`` (the body acceleration through the
+ISO 2631-1 weighting of the run) and ``static_load`` [N]; final expressions read ``total``,
+``n`` (the samples of the summary's window, after the warm-up), ``dt`` [s] and
+``static_load``. The kernel compiles both, ``metrics_of_histories`` evaluates them on
+arrays."""
 
 STATISTIC_TERMS: dict[str, tuple[str, str, str]] = {
     "mean": ("{signal}", "sum", "total / n"),
@@ -120,18 +122,31 @@ def all_metric_keys() -> tuple[str, ...]:
         STREAMED)
 
 
-def metrics_of_histories(values, keys, weighted, static_load, dt):
-    """The metrics ``keys`` of one case from its histories ``values`` (len(SIGNALS),
-    n_samples), its weighted body acceleration ``weighted`` (n_samples,) or None, and its
-    static load [N], evaluated from the same terms the kernel streams: (len(keys),)."""
+def metrics_of_histories(values, keys, sos, static_load, dt, warm_steps=0):
+    """The summary metrics ``keys`` of one case from its histories, evaluated from the same
+    terms the kernel streams, as every per-case solver computes its summary: (len(keys),).
+
+    values : (len(SIGNALS), n_samples) the case's signals over the whole run [their units]
+    keys : the metric keys (``all_metric_keys``) [-]
+    sos : (n_sections, 6) the comfort weighting at 1/dt (``batch.comfort_filter``; no rows
+        for none), applied to the whole record of the body acceleration [-]
+    static_load : the case's static tyre load (m1 + m2) g [N]
+    dt : the step [s]
+    warm_steps : the first samples left out (the warm-up over dt): every term, the weighting
+        and the jerk included, is evaluated over the whole record and then windowed to the
+        samples k >= warm_steps, as the kernel accumulates them [-]
+    """
     import numpy as np
+    import scipy.signal
 
     names = {name: values[i] for i, name in enumerate(SIGNALS)}
+    weighted = (scipy.signal.sosfilt(sos, values[SIGNAL_INDEX["body_acceleration"]])
+                if sos.shape[0] else None)
     names.update(weighted=weighted, static_load=static_load, abs=np.abs)
     out = np.empty(len(keys))
     for j, key in enumerate(keys):
         _, _, term, reduction, final = metric(key)
-        samples = eval(term, {"__builtins__": {}}, names)  # table expressions only
+        samples = eval(term, {"__builtins__": {}}, names)[warm_steps:]  # table expressions only
         total = np.sum(samples) if reduction == "sum" else np.max(samples)
         out[j] = eval(final, {"__builtins__": {}}, {"total": total, "n": samples.size,
                                                     "dt": dt, "static_load": static_load,

@@ -5,7 +5,6 @@ from __future__ import annotations
 import warnings
 
 import numpy as np
-import scipy.signal
 
 from . import __version__
 from ._validation import check_choice
@@ -26,7 +25,7 @@ METHODS = ("fast", "reference")
 def simulate(car: QuarterCar, damper: Damper, controller: Controller, road: Road, *,
              duration: float | None = None, dt: float = 5e-4, signals=None,
              method: str = "fast", integrator: str = "auto", initial_state=None,
-             comfort_weighting: str | None = "Wk", summary=None,
+             comfort_weighting: str | None = "Wk", summary=None, warm_up: float = 0.0,
              strict: bool = False) -> Result:
     """Simulate a batch of quarter cars and return their signals and summary metrics.
 
@@ -53,6 +52,13 @@ def simulate(car: QuarterCar, damper: Damper, controller: Controller, road: Road
         (``semiactive.signals.all_metric_keys()``: any statistic of any signal, and the
         ``STREAMED`` metrics); None streams the default set (``signals.summary_keys``). The
         compiled engine computes only what is asked for [-]
+    warm_up : float - the first seconds of the run, simulated as usual (histories, the
+        controller, the actuator, the comfort weighting filter and the jerk all run through
+        them) but left out of every summary metric: the summary covers [warm_up, duration],
+        the samples from warm_up / dt on, and its means divide by their number. A whole number
+        of steps dt, >= 0 and shorter than the run; ``duration`` stays the whole simulated
+        time, and ``result.provenance["warm_up"]`` records it. A warm-up of a few seconds
+        leaves out the start transient, such as the kick of initial_state="road" [s]
     strict : bool - raise SimulationError when the run's result is extrapolated or degenerate
         (``result.diagnostics``: a damper table overrun, a road that never reaches the car),
         before running where the inputs show it; False returns the result with its diagnostics
@@ -66,7 +72,8 @@ def simulate(car: QuarterCar, damper: Damper, controller: Controller, road: Road
         raise ParameterError(f"simulate: `strict`={strict!r} must be True or False")
     plan = batching.plan(car, damper, controller, road, duration=duration, dt=dt,
                          signals=signals, integrator=integrator, initial_state=initial_state,
-                         comfort_weighting=comfort_weighting, summary=summary)
+                         comfort_weighting=comfort_weighting, summary=summary,
+                         warm_up=warm_up)
     if plan.diagnostics and strict:
         raise SimulationError("simulate (strict): " + "; ".join(plan.diagnostics))
     chambered = isinstance(damper, Hydraulic) and damper.chambers is not None
@@ -94,6 +101,7 @@ def simulate(car: QuarterCar, damper: Damper, controller: Controller, road: Road
     provenance = {
         "semiactive_version": __version__, "method": method, "integrator": integrator_name,
         "dt": plan.dt, "duration": float(plan.time[-1]),
+        "warm_up": float(plan.time[plan.warm_steps]),
         "control_period_steps": plan.period_steps, "control_delay_steps": plan.delay_steps,
         "control": ("continuous (event location)" if event_located
                     else f"sampled every {period:g} s"),
@@ -116,7 +124,8 @@ def _event_located(plan):
 def _run_per_case(solver, plan):
     """Run the cases one at a time with a per-case solver (the reference, or the stiff solver of
     compressible chambers): the back-end outputs of ``fast.run`` (histories, summary table)
-    and the diagnostics, the summary evaluated from the histories by the kernel's terms."""
+    and the diagnostics, the summary evaluated from the histories by the kernel's terms over
+    the same window (``signals.metrics_of_histories``)."""
     n = plan.n_cases
     histories = np.empty((len(plan.keep), n, plan.time.size))
     table = np.empty((n, len(plan.metrics)))
@@ -125,9 +134,7 @@ def _run_per_case(solver, plan):
     for i in range(n):
         signals, messages = solver.simulate_case(plan, i)
         histories[:, i] = signals[kept]
-        acceleration = signals[SIGNAL_INDEX["body_acceleration"]]
-        weighted = scipy.signal.sosfilt(plan.sos, acceleration) if plan.sos.shape[0] else None
-        table[i] = metrics_of_histories(signals, plan.metrics, weighted, plan.static_load[i],
-                                        plan.dt)
+        table[i] = metrics_of_histories(signals, plan.metrics, plan.sos, plan.static_load[i],
+                                        plan.dt, plan.warm_steps)
         diagnostics += [f"case {i}: {message}" for message in messages]
     return histories, table, diagnostics

@@ -27,6 +27,13 @@ no array view is made inside the lane loops. Per step:
   exact exponential solution within the step, any damper force law, and the road from the
   cubic Hermite interpolant of its samples (the same road model the EXACT maps assume).
 
+The summary leaves out the warm-up, the first ``warm_steps`` samples: at step ``warm_steps``
+(the same for every lane, a branch outside the lane loops) every accumulator starts again
+from 0, the start value of every reduction (a sum, or a running maximum of terms >= 0), and
+the finish divides by the ``n_samples - warm_steps`` samples of the window; the weighting
+filter, the jerk's previous sample, the controller and the actuator run through the warm-up,
+and the out-of-range flags count the whole run.
+
 A block whose lanes share one road reads that road's two samples once per step; a block on
 several roads copies its lanes' samples, ``CHUNK`` steps at a time, into a small
 (CHUNK + 1, BLOCK) buffer that stays in the L1 cache. Nothing is allocated inside the time
@@ -183,10 +190,11 @@ def _exact_row(WS, r, l, firm, x, vx, y, vy, z, vz, z1, v1):
 @numba.njit(cache=True, fastmath={"contract"}, error_model="numpy")
 def run_block(b, car, law_parameters, control, timing, sensing, damper_parameters, tables,
               table_of_case, levels, time_constant, maps, road_z, road_v, road_of_case,
-              initial_state, keep, histories, summary, flags, sos, static_load, dt, lane_case,
-              lane_writes):
+              initial_state, keep, histories, summary, flags, sos, static_load, dt, warm_steps,
+              lane_case, lane_writes):
     """Advance the cases of block ``b`` of the batch; arguments as ``run_batch``."""
     n_samples = road_z.shape[1]
+    n_summary = n_samples - warm_steps  # the samples the summary covers
     n_keep = keep.shape[0]
     period_steps = timing[0]
     delay_steps = timing[1]
@@ -254,6 +262,10 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                 WS[R_Z1, l], WS[R_V1, l] = ZB[t + 1, l], VB[t + 1, l]
             t += 1
         first = k == 0
+        if k == warm_steps:  # the summary's window starts: every accumulator from 0
+            for j in range(N_ACCUMULATORS):
+                for l in range(BLOCK):
+                    WS[R_ACC + j, l] = 0.0
         control_now = countdown == 0
         if countdown == 0:
             countdown = period_steps
@@ -343,7 +355,7 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
             continue
         static_load_l = WS[R_STATIC, l]
         # <finish>
-        summary[i, 0] = math.sqrt(WS[R_ACC, l] / n_samples)
+        summary[i, 0] = math.sqrt(WS[R_ACC, l] / n_summary)
         # </finish>
         flags[i, FLAG_OUT_OF_RANGE] = int(WS[R_OUT, l])
 
@@ -351,8 +363,8 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
 @numba.njit(parallel=True, cache=True)
 def run_batch(car, law_parameters, control, timing, sensing, damper_parameters, tables,
               table_of_case, levels, time_constant, maps, road_z, road_v, road_of_case,
-              initial_state, keep, histories, summary, flags, sos, static_load, dt, lane_case,
-              lane_writes):
+              initial_state, keep, histories, summary, flags, sos, static_load, dt, warm_steps,
+              lane_case, lane_writes):
     """Advance every case of the batch over ``road_z.shape[1] - 1`` steps of ``dt`` [s].
 
     car : (n, 5) m1 [kg], m2 [kg], k1 [N/m], k2 [N/m], c2 [N s/m]
@@ -369,9 +381,11 @@ def run_batch(car, law_parameters, control, timing, sensing, damper_parameters, 
     road_z, road_v : (n_roads, n_steps + 1) road samples [m], [m/s]; road_of_case : (n,) int
     initial_state : (n, 4) [m, m/s, m, m/s]
     keep : (n_keep,) signal indices to record into histories (n_keep, n, n_steps + 1)
-    summary : (n, n_metrics) output: the kernel's streamed metrics, in its order
-    flags : (n, N_FLAGS) output: counts of samples in trouble
+    summary : (n, n_metrics) output: the kernel's streamed metrics, in its order, over the
+        samples k >= warm_steps
+    flags : (n, N_FLAGS) output: counts of samples in trouble (over the whole run)
     sos : (4, 6) comfort weighting filter at 1/dt; static_load : (n,) (m1 + m2) g [N]
+    warm_steps : int - the first samples, left out of the summary (the warm-up / dt) [-]
     lane_case : (n_blocks * BLOCK,) int - the case of each lane, blocks one after the other,
         every block's cases sharing one table; lane_writes : (n_blocks * BLOCK,) bool - the
         lane that writes its case's outputs (the others repeat a case to fill a block)
@@ -380,5 +394,5 @@ def run_batch(car, law_parameters, control, timing, sensing, damper_parameters, 
     for b in numba.prange(n_blocks):
         run_block(b, car, law_parameters, control, timing, sensing, damper_parameters, tables,
                   table_of_case, levels, time_constant, maps, road_z, road_v, road_of_case,
-                  initial_state, keep, histories, summary, flags, sos, static_load, dt, lane_case,
-                  lane_writes)
+                  initial_state, keep, histories, summary, flags, sos, static_load, dt,
+                  warm_steps, lane_case, lane_writes)

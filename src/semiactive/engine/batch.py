@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from .. import metrics
-from .._validation import broadcast_shape, check_choice, check_number
+from .._validation import broadcast_shape, check_choice, check_number, check_whole_steps
 from ..control.base import Controller
 from ..dampers import Damper
 from ..exceptions import IncompatibleComponentsError, ParameterError
@@ -51,6 +51,10 @@ class Batch:
     shape: tuple[int, ...]
     values: dict[str, np.ndarray]  # "component.field" -> (n_cases,)
     swept: tuple[str, ...]
+    _variants: dict = dataclasses.field(default_factory=dict, init=False, repr=False,
+                                        compare=False)
+    """``distinct``'s answers, so that every stage of a run shares one scalar copy of each
+    distinct component (a random road generates its profile once per run, not per stage)."""
 
     @property
     def size(self) -> int:
@@ -74,13 +78,20 @@ class Batch:
     def distinct(self, components: dict):
         """Scalar copies of the ``components`` ({prefix: component}), one tuple per distinct
         combination of their swept fields, and the index of each case's tuple (n_cases,)."""
+        key = tuple((prefix, id(c)) for prefix, c in components.items())
+        held = self._variants.get(key)
+        if held is not None and all(a is b for a, b in zip(held[0], components.values())):
+            return held[1], held[2]
         rows, index = self.distinct_rows(components)
         if rows.shape[1] == 0:
-            return [tuple(components.values())], index
-        first = [int(np.flatnonzero(index == r)[0]) for r in range(len(rows))]
-        variants = [tuple(self.component(prefix, c, case) for prefix, c in components.items())
-                    for case in first]
-        return variants, index.astype(np.int64)
+            variants = [tuple(components.values())]
+        else:
+            first = [int(np.flatnonzero(index == r)[0]) for r in range(len(rows))]
+            variants = [tuple(self.component(prefix, c, case)
+                              for prefix, c in components.items()) for case in first]
+            index = index.astype(np.int64)
+        self._variants[key] = (tuple(components.values()), variants, index)
+        return variants, index
 
     def columns(self, values) -> np.ndarray:
         """The scalars or arrays ``values``, each broadcast to the batch, as the columns of a
@@ -130,6 +141,8 @@ class RunPlan:
 
     car, damper, controller, road : the components as given
     batch : Batch; time : sample times [s]; dt : step [s]
+    warm_steps : the first samples (steps of dt) left out of the summary metrics: the summary
+        covers the samples k >= warm_steps [-]
     period_steps, delay_steps : control period and delay in steps
     keep : names of the kept histories; metrics : keys of the streamed summary metrics
     integrator : EXACT or RK4
@@ -150,6 +163,7 @@ class RunPlan:
     batch: Batch
     time: np.ndarray
     dt: float
+    warm_steps: int
     period_steps: int
     delay_steps: int
     keep: tuple[str, ...]
@@ -261,6 +275,32 @@ def time_grid(road, duration, dt):
             f"simulate: `duration`={duration} s is not a whole number of steps `dt`={dt} s; "
             f"use duration={n_steps * dt:.10g} s or a step that divides it")
     return dt, np.arange(n_steps + 1) * dt
+
+
+def warm_up_steps(warm_up, dt, time):
+    """The steps of ``dt`` [s] in the warm-up ``warm_up`` [s] that the summary leaves out of the
+    run sampled at ``time`` [s], refusing a warm-up that is not one time >= 0, not a whole
+    number of steps, or that leaves fewer than 2 samples in the summary (not shorter than the
+    run)."""
+    warm_up = check_number("simulate", "warm_up", warm_up, "non_negative", "s", kind="time",
+                           fix="give the seconds left out of the summary, e.g. warm_up=1.0")
+    if not isinstance(warm_up, float):
+        raise ParameterError(
+            f"simulate: `warm_up` is an array of shape {np.shape(warm_up)}: it must be one time "
+            "[s], the same for every case of the batch; give e.g. warm_up=1.0")
+    steps = round(warm_up / dt)
+    try:
+        check_whole_steps("simulate", "dt", dt, {"the warm-up `warm_up`": warm_up})
+    except ParameterError as error:
+        raise ParameterError(f"{error}; or keep the step and give warm_up="
+                             f"{max(steps, 1) * dt:.10g} s") from None
+    duration = float(time[-1])
+    if steps > time.size - 2:
+        raise ParameterError(
+            f"simulate: `warm_up`={warm_up} s is not shorter than the run (`duration`="
+            f"{duration:g} s): the summary must keep at least 2 samples; give a warm-up of at "
+            f"most {duration - dt:.10g} s or a longer `duration`")
+    return steps
 
 
 def _whole_steps(controller, name, value, dt, minimum):
@@ -488,10 +528,12 @@ def _damper_arrays(batch, damper):
 
 
 def plan(car, damper, controller, road, *, duration, dt, signals, integrator, initial_state,
-         comfort_weighting, summary=None) -> RunPlan:
-    """Check a run and prepare its per-case arrays (see ``RunPlan``)."""
+         comfort_weighting, summary=None, warm_up=0.0) -> RunPlan:
+    """Check a run and prepare its per-case arrays (see ``RunPlan``); ``warm_up`` [s] is the
+    time the summary leaves out (``simulate``)."""
     check_types(car, damper, controller, road)
     dt, time = time_grid(road, duration, dt)
+    warm_steps = warm_up_steps(warm_up, dt, time)
     period_steps, delay_steps = control_timing(controller, dt, float(time[-1]))
     keep = kept_signals(signals)
     metrics_kept = summary_metrics(summary, comfort_weighting)
@@ -519,11 +561,11 @@ def plan(car, damper, controller, road, *, duration, dt, signals, integrator, in
         (car_values[:, 0] + car_values[:, 1]) * STANDARD_GRAVITY)
     return RunPlan(
         car=car, damper=damper, controller=controller, road=road, batch=batch, time=time, dt=dt,
-        period_steps=period_steps, delay_steps=delay_steps, keep=keep, metrics=metrics_kept,
-        integrator=integrator_code, car_values=car_values, law_parameters=law_parameters,
-        control=np.ascontiguousarray(control), sensing=controller.sensing.vector(period),
-        damper_parameters=damper_parameters, tables=tables,
-        table_of_case=table_of_case.astype(np.int64),
+        warm_steps=warm_steps, period_steps=period_steps, delay_steps=delay_steps, keep=keep,
+        metrics=metrics_kept, integrator=integrator_code, car_values=car_values,
+        law_parameters=law_parameters, control=np.ascontiguousarray(control),
+        sensing=controller.sensing.vector(period), damper_parameters=damper_parameters,
+        tables=tables, table_of_case=table_of_case.astype(np.int64),
         levels=batch.columns(damper.levels()), time_constant=time_constant,
         initial_state=initial_states(initial_state, batch, road), sos=sos,
         static_load=static_load, comfort_weighting=comfort_weighting,

@@ -116,7 +116,10 @@ def accumulators(metrics):
 
 
 def _metric_lines(metrics):
-    """(header constants, accumulate lines, finish lines) of the streamed metrics."""
+    """(header constants, accumulate lines, finish lines) of the streamed metrics. Every
+    accumulator starts from 0 (a sum, or the running maximum of a term >= 0, kept with
+    ``np.fmax``), which is also where the kernel resets it when the summary's window starts
+    after the warm-up; a final expression's ``n`` is the window's samples, ``n_summary``."""
     pairs, index = accumulators(metrics)
     terms = " ".join(term for term, _ in pairs)
     used = [name for name in SIGNALS if name in _words(terms)]
@@ -135,7 +138,7 @@ def _metric_lines(metrics):
     finish = []
     for o, key in enumerate(metrics):
         final = metric(key)[4]
-        names = {"total": f"WS[R_ACC + {index[o]}, l]", "n": "n_samples", "sqrt": "math.sqrt",
+        names = {"total": f"WS[R_ACC + {index[o]}, l]", "n": "n_summary", "sqrt": "math.sqrt",
                  **local}
         finish.append(f"summary[i, {o}] = {_substitute(final, names)}")
     header = [f"N_ACCUMULATORS = {max(len(pairs), 1)}",

@@ -74,14 +74,15 @@ def prepare(plan: RunPlan, block: int = build.BLOCK):
                  plan.damper_parameters, plan.tables, plan.table_of_case, plan.levels,
                  plan.time_constant, _exact_maps(plan), road_z, road_v, road_of_case,
                  plan.initial_state, keep_indices(plan.keep), histories, summary, flags,
-                 pad_sections(plan.sos), plan.static_load, plan.dt,
+                 pad_sections(plan.sos), plan.static_load, plan.dt, plan.warm_steps,
                  *lane_cases(plan.table_of_case, block))
     return kernel, arguments, outputs
 
 
 def run(plan: RunPlan, block: int = build.BLOCK):
-    """(histories (n_keep, n, n_samples), summary (n, len(plan.metrics)), flags (n, N_FLAGS))
-    of the batch; ``block`` cases advance in lockstep (no result depends on it)."""
+    """(histories (n_keep, n, n_samples), summary (n, len(plan.metrics)) over the samples from
+    ``plan.warm_steps`` on, flags (n, N_FLAGS) over the whole run) of the batch; ``block``
+    cases advance in lockstep (no result depends on it)."""
     kernel, arguments, outputs = prepare(plan, block)
     kernel(*arguments)
     return outputs

@@ -45,6 +45,9 @@ class RunSettings:
     dt : float - fixed step of every run [s]
     initial_state : str - "rest" (the car starts at rest) or "road" (riding rigidly on the
         road at t = 0, as for a random road) [-]
+    warm_up : float - the first seconds of every run left out of its metrics (simulated, and
+        in the histories): a whole number of steps dt, shorter than every road's run
+        (``simulate(warm_up=...)``) [s]
     metrics : tuple of str - the compared metrics, names of ``compare.METRIC_KEYS``, each lower
         is better [-]
     histories : tuple of str - signals written as time histories (``semiactive.signals``); ()
@@ -56,6 +59,7 @@ class RunSettings:
 
     dt: float = 1e-3
     initial_state: str = "rest"
+    warm_up: float = 0.0
     metrics: tuple = TABLE_METRICS
     histories: tuple = ()
     history_format: str = "netcdf"
@@ -67,6 +71,10 @@ class RunSettings:
                                                     kind="time"))
         if np.ndim(self.dt):
             raise ParameterError(f"{owner}: `dt` must be one step, not an array")
+        object.__setattr__(self, "warm_up", check_number(
+            owner, "warm_up", self.warm_up, "non_negative", "s", kind="time"))
+        if np.ndim(self.warm_up):
+            raise ParameterError(f"{owner}: `warm_up` must be one time [s], not an array")
         check_choice(owner, "initial_state", self.initial_state, ("rest", "road"))
         check_choice(owner, "history_format", self.history_format, HISTORY_FORMATS)
         check_choice(owner, "comfort_weighting", self.comfort_weighting, WEIGHTINGS)
@@ -261,7 +269,7 @@ def run_scenario(scenario: ComparisonScenario, progress=None) -> ScenarioResult:
                     scenario.car, damper, law, road_run.road, duration=road_run.duration,
                     dt=settings.dt, signals=signals,
                     initial_state="road" if settings.initial_state == "road" else None,
-                    comfort_weighting=settings.comfort_weighting)
+                    comfort_weighting=settings.comfort_weighting, warm_up=settings.warm_up)
         passive = _pooled_metrics(results["passive"], settings.metrics)
         laws = tuple(LawOutcome(r.label, versus_passive(
             passive, _pooled_metrics(results[r.label], settings.metrics), scenario.units))
