@@ -1,6 +1,8 @@
 """The compiled code is keyed on everything it compiles: an edit of a law, of the hydraulic
 table lookup the kernel inlines from another file, or of the summary table is seen by the
-next process (on a copy of the package, with its own cache directory)."""
+next process (on a copy of the package, with its own cache directory); and a kernel loaded
+from the cache gives the bits of the process that compiled it (sweeps promise the same bits
+in-process and on a cluster, whose workers load cached kernels)."""
 
 import json
 import pathlib
@@ -23,11 +25,13 @@ road = sa.roads.Chirp(end_frequency=1.5)
 seed = sa.simulate(car, sa.dampers.TwoState(22.0, 2200.0), sa.control.SignSwitching(), road,
                    dt=1e-3, signals=["wheel_acceleration"])
 hydraulic = sa.simulate(car, sa.dampers.Hydraulic(critical_flow_number=1e6),
-                        sa.control.Passive(), road, dt=1e-3, signals=[])
+                        sa.control.SignSwitching(), road, dt=1e-3, signals=[])
 print(json.dumps({
     "package": sa.__file__,
     "seed": float(seed.summary["body_acceleration_rms"][0]),
     "hydraulic": float(hydraulic.summary["body_acceleration_rms"][0]),
+    "every_metric": {key: [float(seed.summary[key][0]), float(hydraulic.summary[key][0])]
+                     for key in seed.summary},
     "keys": sorted(seed.summary),
     "wheel_rms": float(np.sqrt(np.mean(seed["wheel_acceleration"] ** 2))),
     "wheel_summary": float(seed.summary["wheel_acceleration_rms"][0])
@@ -57,7 +61,7 @@ def test_every_edit_is_seen_by_the_next_run(tmp_path):
     before = _run(root, cache)
     assert before["package"].startswith(str(root))
     assert before["wheel_summary"] is None
-    again = _run(root, cache)  # warm cache: the same numbers
+    again = _run(root, cache)  # warm cache: the same numbers, every bit of every metric
     assert again == before
 
     # a law: the seed's switching function with its sign flipped
@@ -65,7 +69,7 @@ def test_every_edit_is_seen_by_the_next_run(tmp_path):
           "return -m[DEFLECTION] * m[DEFLECTION_VELOCITY]")
     flipped = _run(root, cache)
     assert flipped["seed"] != pytest.approx(before["seed"], rel=1e-3)
-    assert flipped["hydraulic"] == before["hydraulic"]
+    assert flipped["hydraulic"] != pytest.approx(before["hydraulic"], rel=1e-6)  # its law too
 
     # a function the kernel inlines from another file: the hydraulic table lookup
     _edit(copy / "hydraulics.py", "    return ((1.0 - s) * ((1.0 - t) * table[i, j]",

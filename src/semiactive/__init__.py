@@ -40,8 +40,8 @@ __all__ = [
 ]
 
 _SUBMODULES = ("chambers", "control", "dampers", "hydraulics", "indicators", "iso8608",
-               "metrics", "roads", "engine", "result", "signals", "vehicle", "_compiled",
-               "_validation")
+               "metrics", "roads", "engine", "result", "signals", "vehicle", "studies",
+               "progress", "_compiled", "_validation")
 """Submodules reachable as attributes of the package (the public ones of ``__all__`` and those
 the package always loaded)."""
 _DEFINED_IN = {"QuarterCar": "vehicle", "gamt": "vehicle", "damping_for_gamt": "vehicle",

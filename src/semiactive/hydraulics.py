@@ -194,7 +194,7 @@ def effective_bulk_modulus_kernel(pressure, liquid_bulk_modulus, air_fraction,
     return liquid_bulk_modulus * numerator / denominator
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, fastmath=False)
 def table_coefficient(table, max_speed, speed, opening):
     """Equivalent damping coefficient c_eq(|v|, k) [N s/m] from a ``damping_table``,
     interpolated bilinearly in (|v|, sqrt k) on the table's grid (index found in O(1), no
@@ -208,6 +208,12 @@ def table_coefficient(table, max_speed, speed, opening):
     Out of range, never an error (it runs inside compiled loops): the speed and the opening are
     clamped to the grid, so beyond ``max_speed`` c_eq is held and the force grows linearly. The
     caller detects |velocity| > max_speed and reports it.
+
+    ``fastmath=False`` is explicit so that the lookup never inherits its caller's
+    ``fastmath={"contract"}`` (numba passes a caller's flags to a callee that sets none): with
+    contraction, which of the interpolation's two products LLVM fuses into an FMA depends on
+    how the copy of the kernel it sits in was optimised, and a freshly compiled kernel and the
+    same kernel loaded from the cache differed in the last bits.
     """
     rows, columns = table.shape
     u = math.sqrt(min(max(opening, 0.0), 1.0)) * (columns - 1)
