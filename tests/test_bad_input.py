@@ -223,6 +223,7 @@ KEYWORDS = {  # simulate's keywords, and what to draw for them
     "comfort_weighting": st.one_of(anything(), STRINGS),
     "summary": st.one_of(anything(), st.lists(STRINGS, max_size=3)),
     "strict": st.one_of(anything(), STRINGS),
+    "warm_up": st.one_of(anything(), st.sampled_from([0.0, 0.1, 0.2, 0.25, 1e-4, 1e9])),
 }
 
 
