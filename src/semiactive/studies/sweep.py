@@ -119,18 +119,20 @@ class Scenario:
         object.__setattr__(self, "warm_up", check_number(
             "Scenario", "warm_up", self.warm_up, "non_negative", "s", kind="time"))
 
-    def simulate(self, summary, **components):
-        """Run the scenario (with ``components`` replacing its own, by name) keeping no
-        history; ``summary`` names the streamed metrics. Returns a ``Result``."""
+    def run_options(self) -> dict:
+        """The keywords of ``simulate`` (and of ``engine.batch.plan``) the scenario sets: its
+        run settings, and no history kept."""
+        return {"duration": self.duration, "dt": self.dt, "signals": [],
+                "initial_state": "road" if self.initial_state == "road" else None,
+                "warm_up": self.warm_up, "comfort_weighting": self.comfort_weighting}
+
+    def simulate(self, summary):
+        """Run the scenario keeping no history; ``summary`` names the streamed metrics.
+        Returns a ``Result``."""
         from ..simulate import simulate
 
-        parts = {name: components.get(name, getattr(self, name)) for name in COMPONENTS}
-        return simulate(parts["car"], parts["damper"], parts["controller"], parts["road"],
-                        duration=self.duration, dt=self.dt, signals=[],
-                        initial_state="road" if self.initial_state == "road" else None,
-                        warm_up=self.warm_up, comfort_weighting=self.comfort_weighting,
-                        summary=list(summary))
-
+        return simulate(self.car, self.damper, self.controller, self.road,
+                        summary=list(summary), **self.run_options())
 
 
 # --- parameters ---------------------------------------------------------------------------------
@@ -406,11 +408,8 @@ def _check_cases(plan: SweepPlan) -> None:
                                      **fixed})
         try:
             shape = engine_plan(first.car, first.damper, first.controller, first.road,
-                                duration=first.duration, dt=first.dt, signals=[],
-                                integrator="auto",
-                                initial_state="road" if first.initial_state == "road" else None,
-                                comfort_weighting=first.comfort_weighting,
-                                summary=list(plan.metrics), warm_up=first.warm_up).batch.shape
+                                integrator="auto", summary=list(plan.metrics),
+                                **first.run_options()).batch.shape
         except ParameterError as error:
             raise ParameterError(f"sweep: the cases{where} cannot run: {error}") from None
         if math.prod(shape) != 1:
