@@ -293,7 +293,8 @@ def test_result_plot_draws_the_named_signals(car, two_state):
 
 def test_a_random_road_is_generated_once_per_run(car, monkeypatch):
     """Every stage of a run (the initial state, the road samples) shares one copy of each
-    distinct road, so a batch over seeds synthesises each profile once, not once per stage."""
+    distinct road, and the roads are evaluated grouped by realisation, so a batch over seeds
+    and speeds synthesises each seed's profile once, not once per stage or per speed."""
     from semiactive import iso8608
     from semiactive.roads import random
 
@@ -303,7 +304,8 @@ def test_a_random_road_is_generated_once_per_run(car, monkeypatch):
                         lambda *a, **k: calls.append(a[3]) or original(*a, **k))
     random._profile_spline.cache_clear()
     seeds = np.arange(901, 921)  # more than the profile cache holds
-    road = sa.roads.ISO8608(road_class="C", speed=20.0, length=60.0, seed=seeds)
+    road = sa.roads.ISO8608(road_class="C", speed=np.array([[10.0], [20.0], [30.0]]),
+                            length=90.0, seed=seeds)
     sa.simulate(car, sa.dampers.Linear(1500.0), sa.control.Passive(), road, duration=2.0,
                 dt=1e-3, initial_state="road", signals=[], summary=["body_acceleration_rms"])
     assert sorted(calls) == seeds.tolist()

@@ -66,13 +66,14 @@ class Batch:
                    for name in self.swept if name.startswith(prefix + ".")}
         return dataclasses.replace(component, **changes) if changes else component
 
-    def distinct_rows(self, prefixes):
+    def distinct_rows(self, prefixes, leading=()):
         """The distinct combinations of the swept fields of the components ``prefixes`` (rows,
-        one column per field) and the row of each case (n_cases,); one empty row when none of
-        their fields is swept."""
+        one column per field, sorted by the ``leading`` fields first) and the row of each case
+        (n_cases,); one empty row when none of their fields is swept."""
         swept = [name for name in self.swept if name.split(".", 1)[0] in prefixes]
         if not swept:
             return np.zeros((1, 0)), np.zeros(self.size, dtype=np.int64)
+        swept.sort(key=lambda name: name not in leading)  # stable: the others keep their order
         return unique_rows([self.values[name] for name in swept])
 
     def distinct(self, components: dict):
@@ -82,7 +83,9 @@ class Batch:
         held = self._variants.get(key)
         if held is not None and all(a is b for a, b in zip(held[0], components.values())):
             return held[1], held[2]
-        rows, index = self.distinct_rows(components)
+        leading = {f"{prefix}.{field}" for prefix, c in components.items()
+                   for field in getattr(c, "realisation_fields", ())}
+        rows, index = self.distinct_rows(components, leading)
         if rows.shape[1] == 0:
             variants = [tuple(components.values())]
         else:

@@ -27,6 +27,11 @@ class Road:
     onset_field: ClassVar[str | None] = None
     """The field holding the time the road first leaves zero height (a step's or a bump's
     start); None for a road that moves from t = 0."""
+    realisation_fields: ClassVar[tuple[str, ...]] = ()
+    """The batch fields that select the road's realisation (a random road's seed and level):
+    roads differing only in their other fields (the speed) share one generated profile, and the
+    engine evaluates a batch's distinct roads grouped by these, so that each profile is made
+    once however many speeds drive over it."""
 
     @functools.cached_property
     def _array_field(self) -> str | None:

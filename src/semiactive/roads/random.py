@@ -71,6 +71,7 @@ class ISO8608(Road):
 
     citation: ClassVar[str] = "ISO 8608:2016 (the road classes and their displacement PSD)"
     batch_fields: ClassVar[tuple[str, ...]] = ("speed", "seed", "gd_n0")
+    realisation_fields: ClassVar[tuple[str, ...]] = ("seed", "gd_n0")
 
     def __post_init__(self):
         owner = "ISO8608"
