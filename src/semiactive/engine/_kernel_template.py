@@ -86,7 +86,12 @@ R_FIRM_MAP = 72
 R_P = 104  # the law's parameters, then the damper's, then the metrics' accumulators
 R_Q = R_P + N_P
 R_ACC = R_Q + N_Q
-ROWS = R_ACC + N_ACCUMULATORS
+R_K_STATE = R_ACC + N_ACCUMULATORS  # Runge-Kutta: the stage state (x, x', y, y'), its
+R_K_ACTUATOR = R_K_STATE + 4  # damper force, the actuator at the sample, mid-step and end, the
+R_K_FORCE = R_K_ACTUATOR + 3  # road at mid-step (z, z') and the stages' accelerations
+R_K_ROAD = R_K_FORCE + 1
+R_K_RATES = R_K_ROAD + 2
+ROWS = R_K_RATES + 6
 
 
 @numba.njit(inline="always")
@@ -188,6 +193,80 @@ def _exact_row(WS, r, l, firm, x, vx, y, vy, z, vz, z1, v1):
     return firm_value if firm else soft
 
 
+@numba.njit(inline="always")
+def _actuate(WS, l, table, first, law_in_loop, delayed):
+    """(target, actuator) of lane ``l`` at this sample: the law, computed in every lane and
+    kept where this step is a control sample (``law_in_loop``), the demand acting now (the
+    delayed one with a delay line), the damper's target of it and its actuator state."""
+    q = _damper_vector(WS, l)
+    fresh = _exact_control(WS, l, table, first)
+    held = fresh if law_in_loop else WS[R_HELD, l]
+    WS[R_HELD, l] = held
+    demand = WS[R_DEMAND, l] if delayed else held
+    target = damper_target(demand, q)
+    actuator = target if (WS[R_TAU, l] == 0.0 or first) else WS[R_ACTUATOR, l]
+    return target, actuator
+
+
+@numba.njit(inline="always")
+def _sample(WS, l, table, fd, actuator, first, delayed, f0, f1, f2, f3, dt):
+    """The accelerations (ax, ay) [m/s^2] of lane ``l`` at this sample under the damper force
+    ``fd`` [N] of its ``actuator`` state; the out-of-range count, the jerk, the comfort
+    weighting filter and the streamed metrics take the sample."""
+    x, vx, y, vy, z, vz = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l], WS[R_Z, l], WS[R_VZ, l]
+    k1, k2, c2, inv_m1, inv_m2 = WS[R_CAR + 2, l], WS[R_CAR + 3, l], WS[R_CAR + 4, l], WS[R_INV_M1, l], WS[R_INV_M2, l]
+    q = _damper_vector(WS, l)
+    demand = WS[R_DEMAND, l] if delayed else WS[R_HELD, l]
+    v = vx - vy
+    if DAMPER_HAS_RANGE:
+        WS[R_OUT, l] += 1.0 if damper_out_of_range(v, q) else 0.0
+    ax, ay = accelerations(x, vx, y, vy, z, vz, fd, inv_m1, inv_m2, k1, k2, c2)
+    if TRACK_JERK:
+        jerk = 0.0 if first else (ax - WS[R_PREVIOUS, l]) / dt
+        WS[R_PREVIOUS, l] = ax
+    if WEIGHTED:
+        weighted, WS[R_WEIGHTING + 0, l], WS[R_WEIGHTING + 1, l] = biquad(f0, ax, WS[R_WEIGHTING + 0, l], WS[R_WEIGHTING + 1, l])
+        weighted, WS[R_WEIGHTING + 2, l], WS[R_WEIGHTING + 3, l] = biquad(f1, weighted, WS[R_WEIGHTING + 2, l], WS[R_WEIGHTING + 3, l])
+        weighted, WS[R_WEIGHTING + 4, l], WS[R_WEIGHTING + 5, l] = biquad(f2, weighted, WS[R_WEIGHTING + 4, l], WS[R_WEIGHTING + 5, l])
+        weighted, WS[R_WEIGHTING + 6, l], WS[R_WEIGHTING + 7, l] = biquad(f3, weighted, WS[R_WEIGHTING + 6, l], WS[R_WEIGHTING + 7, l])
+    static_load_l = WS[R_STATIC, l]
+    # <accumulate>
+    WS[R_ACC, l] += ax * ax
+    # </accumulate>
+    return ax, ay
+
+
+@numba.njit(inline="always")
+def _stage_forces(WS, table, actuator_row):
+    """Every lane's damper force [N] at its Runge-Kutta stage state, with the actuator state
+    of workspace row ``actuator_row``, into row R_K_FORCE: a lane loop of its own, so that a
+    force law that does not vectorise (a table's gathers) leaves the other phases vectorised
+    and its lanes' independent lookups overlap."""
+    for l in range(BLOCK):
+        WS[R_K_FORCE, l] = damper_force(WS[R_K_STATE + 1, l] - WS[R_K_STATE + 3, l],
+                                        WS[actuator_row, l], _damper_vector(WS, l), table)
+
+
+@numba.njit(inline="always")
+def _stage_rates(WS, l, zs, vzs):
+    """(body, wheel) accelerations [m/s^2] of lane ``l`` at its stage state, under the road
+    ``zs`` [m], ``vzs`` [m/s] and the stage's force (row R_K_FORCE)."""
+    return accelerations(WS[R_K_STATE, l], WS[R_K_STATE + 1, l], WS[R_K_STATE + 2, l],
+                         WS[R_K_STATE + 3, l], zs, vzs, WS[R_K_FORCE, l], WS[R_INV_M1, l],
+                         WS[R_INV_M2, l], WS[R_CAR + 2, l], WS[R_CAR + 3, l], WS[R_CAR + 4, l])
+
+
+@numba.njit(inline="always")
+def _next_stage(WS, l, step, ax, ay):
+    """The next Runge-Kutta stage state of lane ``l``: the step's start state advanced by
+    ``step`` [s] at the current stage's velocities and accelerations ``ax``, ``ay``."""
+    vx_s, vy_s = WS[R_K_STATE + 1, l], WS[R_K_STATE + 3, l]
+    WS[R_K_STATE, l] = WS[R_X, l] + step * vx_s
+    WS[R_K_STATE + 1, l] = WS[R_VX, l] + step * ax
+    WS[R_K_STATE + 2, l] = WS[R_Y, l] + step * vy_s
+    WS[R_K_STATE + 3, l] = WS[R_VY, l] + step * ay
+
+
 @numba.njit(cache=True, fastmath={"contract"}, error_model="numpy")
 def run_block(b, car, law_parameters, control, timing, sensing, damper_parameters, tables,
               table_of_case, levels, time_constant, maps, road_z, road_v, road_of_case,
@@ -284,66 +363,59 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
             for l in range(BLOCK):
                 if writes[l]:
                     _record(WS, l, table, histories, keep, case[l], k, first, delayed, dt)
-        for l in range(BLOCK):
-            x, vx, y, vy, z, vz = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l], WS[R_Z, l], WS[R_VZ, l]
-            k1, k2, c2, inv_m1, inv_m2 = WS[R_CAR + 2, l], WS[R_CAR + 3, l], WS[R_CAR + 4, l], WS[R_INV_M1, l], WS[R_INV_M2, l]
-            q = _damper_vector(WS, l)
-            # the law, computed in every lane and kept where this step is a control sample
-            fresh = _exact_control(WS, l, table, first)
-            held = fresh if law_in_loop else WS[R_HELD, l]
-            WS[R_HELD, l] = held
-            demand = WS[R_DEMAND, l] if delayed else held
-            target = damper_target(demand, q)
-            actuator = target if (WS[R_TAU, l] == 0.0 or first) else WS[R_ACTUATOR, l]
-            v = vx - vy
-            fd = damper_force(v, actuator, q, table)
-            if DAMPER_HAS_RANGE:
-                WS[R_OUT, l] += 1.0 if damper_out_of_range(v, q) else 0.0
-            ax, ay = accelerations(x, vx, y, vy, z, vz, fd, inv_m1, inv_m2, k1, k2, c2)
-            if TRACK_JERK:
-                jerk = 0.0 if first else (ax - WS[R_PREVIOUS, l]) / dt
-                WS[R_PREVIOUS, l] = ax
-            if WEIGHTED:
-                weighted, WS[R_WEIGHTING + 0, l], WS[R_WEIGHTING + 1, l] = biquad(f0, ax, WS[R_WEIGHTING + 0, l], WS[R_WEIGHTING + 1, l])
-                weighted, WS[R_WEIGHTING + 2, l], WS[R_WEIGHTING + 3, l] = biquad(f1, weighted, WS[R_WEIGHTING + 2, l], WS[R_WEIGHTING + 3, l])
-                weighted, WS[R_WEIGHTING + 4, l], WS[R_WEIGHTING + 5, l] = biquad(f2, weighted, WS[R_WEIGHTING + 4, l], WS[R_WEIGHTING + 5, l])
-                weighted, WS[R_WEIGHTING + 6, l], WS[R_WEIGHTING + 7, l] = biquad(f3, weighted, WS[R_WEIGHTING + 6, l], WS[R_WEIGHTING + 7, l])
-            static_load_l = WS[R_STATIC, l]
-            # <accumulate>
-            WS[R_ACC, l] += ax * ax
-            # </accumulate>
-            z1, v1 = WS[R_Z1, l], WS[R_V1, l]
-            if INTEGRATOR == EXACT:
+        if INTEGRATOR == EXACT:
+            for l in range(BLOCK):
+                actuator = _actuate(WS, l, table, first, law_in_loop, delayed)[1]
+                fd = damper_force(WS[R_VX, l] - WS[R_VY, l], actuator, _damper_vector(WS, l),
+                                  table)
+                _sample(WS, l, table, fd, actuator, first, delayed, f0, f1, f2, f3, dt)
+                x, vx, y, vy, z, vz = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l], WS[R_Z, l], WS[R_VZ, l]
+                z1, v1 = WS[R_Z1, l], WS[R_V1, l]
                 firm = actuator == WS[R_LEVEL_1, l]
                 WS[R_X, l] = _exact_row(WS, 0, l, firm, x, vx, y, vy, z, vz, z1, v1)
                 WS[R_VX, l] = _exact_row(WS, 1, l, firm, x, vx, y, vy, z, vz, z1, v1)
                 WS[R_Y, l] = _exact_row(WS, 2, l, firm, x, vx, y, vy, z, vz, z1, v1)
                 WS[R_VY, l] = _exact_row(WS, 3, l, firm, x, vx, y, vy, z, vz, z1, v1)
                 WS[R_ACTUATOR, l] = actuator
-            else:
+        else:
+            for l in range(BLOCK):  # the actuator at the sample, at mid-step and at the end
+                target, actuator = _actuate(WS, l, table, first, law_in_loop, delayed)
                 decay_half = WS[R_DECAY_HALF, l]
-                a_mid = target + (actuator - target) * decay_half
-                a_end = target + (actuator - target) * decay_half * decay_half
-                zm, vzm = hermite(z, vz, z1, v1, 0.5, dt)
-                h = 0.5 * dt
-                a1, b1 = ax, ay
-                x2, vx2, y2, vy2 = x + h * vx, vx + h * a1, y + h * vy, vy + h * b1
-                a2, b2 = accelerations(x2, vx2, y2, vy2, zm, vzm,
-                                       damper_force(vx2 - vy2, a_mid, q, table),
-                                       inv_m1, inv_m2, k1, k2, c2)
-                x3, vx3, y3, vy3 = x + h * vx2, vx + h * a2, y + h * vy2, vy + h * b2
-                a3, b3 = accelerations(x3, vx3, y3, vy3, zm, vzm,
-                                       damper_force(vx3 - vy3, a_mid, q, table),
-                                       inv_m1, inv_m2, k1, k2, c2)
-                x4, vx4, y4, vy4 = x + dt * vx3, vx + dt * a3, y + dt * vy3, vy + dt * b3
-                a4, b4 = accelerations(x4, vx4, y4, vy4, z1, v1,
-                                       damper_force(vx4 - vy4, a_end, q, table),
-                                       inv_m1, inv_m2, k1, k2, c2)
+                WS[R_K_ACTUATOR, l] = actuator
+                WS[R_K_ACTUATOR + 1, l] = target + (actuator - target) * decay_half
+                WS[R_K_ACTUATOR + 2, l] = target + (actuator - target) * decay_half * decay_half
+                for j in range(4):
+                    WS[R_K_STATE + j, l] = WS[R_X + j, l]
+            _stage_forces(WS, table, R_K_ACTUATOR)
+            for l in range(BLOCK):
+                a1, b1 = _sample(WS, l, table, WS[R_K_FORCE, l], WS[R_K_ACTUATOR, l], first,
+                                 delayed, f0, f1, f2, f3, dt)
+                WS[R_K_ROAD, l], WS[R_K_ROAD + 1, l] = hermite(WS[R_Z, l], WS[R_VZ, l],
+                                                               WS[R_Z1, l], WS[R_V1, l], 0.5, dt)
+                WS[R_K_RATES, l], WS[R_K_RATES + 1, l] = a1, b1
+                _next_stage(WS, l, 0.5 * dt, a1, b1)
+            _stage_forces(WS, table, R_K_ACTUATOR + 1)
+            for l in range(BLOCK):
+                a2, b2 = _stage_rates(WS, l, WS[R_K_ROAD, l], WS[R_K_ROAD + 1, l])
+                WS[R_K_RATES + 2, l], WS[R_K_RATES + 3, l] = a2, b2
+                _next_stage(WS, l, 0.5 * dt, a2, b2)
+            _stage_forces(WS, table, R_K_ACTUATOR + 1)
+            for l in range(BLOCK):
+                a3, b3 = _stage_rates(WS, l, WS[R_K_ROAD, l], WS[R_K_ROAD + 1, l])
+                WS[R_K_RATES + 4, l], WS[R_K_RATES + 5, l] = a3, b3
+                _next_stage(WS, l, dt, a3, b3)
+            _stage_forces(WS, table, R_K_ACTUATOR + 2)
+            for l in range(BLOCK):
+                a4, b4 = _stage_rates(WS, l, WS[R_Z1, l], WS[R_V1, l])
+                a1, b1 = WS[R_K_RATES, l], WS[R_K_RATES + 1, l]
+                a2, b2 = WS[R_K_RATES + 2, l], WS[R_K_RATES + 3, l]
+                a3, b3 = WS[R_K_RATES + 4, l], WS[R_K_RATES + 5, l]
+                x, vx, y, vy = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l]
                 WS[R_X, l] = x + dt * (vx + dt * (a1 + a2 + a3) / 6.0)
                 WS[R_Y, l] = y + dt * (vy + dt * (b1 + b2 + b3) / 6.0)
                 WS[R_VX, l] = vx + dt * (a1 + 2 * a2 + 2 * a3 + a4) / 6.0
                 WS[R_VY, l] = vy + dt * (b1 + 2 * b2 + 2 * b3 + b4) / 6.0
-                WS[R_ACTUATOR, l] = a_end
+                WS[R_ACTUATOR, l] = WS[R_K_ACTUATOR + 2, l]
         if delay_steps > 0:  # this step's demand enters the delay line (every slot at first)
             if first:
                 for s in range(delay_steps + 1):
@@ -392,8 +464,9 @@ def run_batch(car, law_parameters, control, timing, sensing, damper_parameters, 
         lane that writes its case's outputs (the others repeat a case to fill a block)
     """
     n_blocks = lane_case.shape[0] // BLOCK
-    for b in numba.prange(n_blocks):
-        run_block(b, car, law_parameters, control, timing, sensing, damper_parameters, tables,
-                  table_of_case, levels, time_constant, maps, road_z, road_v, road_of_case,
+    for b in numba.prange(n_blocks):  # one index type, as type inference gave it:
+        # the parallel lowering's own (unsigned) would compile run_block twice
+        run_block(np.int64(b), car, law_parameters, control, timing, sensing, damper_parameters,
+                  tables, table_of_case, levels, time_constant, maps, road_z, road_v, road_of_case,
                   initial_state, keep, histories, summary, flags, sos, static_load, dt,
                   warm_steps, lane_case, lane_writes)
