@@ -222,8 +222,10 @@ def table_coefficient(table, max_speed, speed, opening):
     s = min(abs(speed) * ((rows - 1) / max_speed), rows - 1.0)  # no division on the speed path
     i = min(int(s), rows - 2)
     s -= i
-    return ((1.0 - s) * ((1.0 - t) * table[i, j] + t * table[i, j + 1])
-            + s * ((1.0 - t) * table[i + 1, j] + t * table[i + 1, j + 1]))
+    # unsigned indices (never negative here): no wrap-around code for negative ones
+    i0, j0, one = np.uintp(i), np.uintp(j), np.uintp(1)
+    return ((1.0 - s) * ((1.0 - t) * table[i0, j0] + t * table[i0, j0 + one])
+            + s * ((1.0 - t) * table[i0 + one, j0] + t * table[i0 + one, j0 + one]))
 
 
 @numba.njit(cache=True)
