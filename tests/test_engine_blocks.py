@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 import semiactive as sa
-from semiactive.engine import batch, fast
+from semiactive import signals
+from semiactive.engine import batch, build, fast
 
 CAR = sa.parameter_set("goszczak2020")
 N = 37  # not a multiple of any block size: the last block has idle lanes
@@ -114,3 +115,17 @@ def test_an_unknown_or_impossible_metric_is_refused_with_the_fix():
                     summary=["weighted_body_acceleration_rms"])
     with pytest.raises(sa.ParameterError, match="list of metric names"):
         sa.simulate(CAR, damper, law, road, duration=1.0, summary="body_acceleration_rms")
+
+
+def test_a_run_without_comfort_weighting_reuses_the_default_kernel_and_its_values():
+    damper = sa.dampers.TwoState(c_min=22.0, c_max=np.linspace(1500, 3000, N))
+    law = sa.control.SignSwitching()
+    weighted = sa.simulate(CAR, damper, law, SHARED_ROAD, duration=1.5, dt=1e-3, signals=[])
+    compiled = build.kernel.cache_info().currsize
+    plain = sa.simulate(CAR, damper, law, SHARED_ROAD, duration=1.5, dt=1e-3, signals=[],
+                        comfort_weighting=None)
+    assert build.kernel.cache_info().currsize == compiled  # no kernel of its own
+    assert "weighted_body_acceleration_rms" in weighted.summary
+    assert list(plain.summary) == list(signals.summary_keys(False))
+    for key in plain.summary:
+        np.testing.assert_array_equal(plain.summary[key], weighted.summary[key])

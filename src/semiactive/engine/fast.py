@@ -6,6 +6,7 @@ import numba
 import numpy as np
 
 from . import build
+from ..signals import summary_keys
 from .batch import RunPlan, keep_indices, unique_rows
 from .kernel import EXACT, N_FLAGS, FLAG_OUT_OF_RANGE, pad_sections
 from .linear import exact_step_matrices
@@ -57,17 +58,26 @@ def lane_cases(table_of_case, block):
     return np.concatenate(lanes).astype(np.int64), np.concatenate(writes)
 
 
+def streamed_metrics(metrics):
+    """The metrics the kernel streams for the asked-for ``metrics``: the default set without a
+    comfort weighting streams the default set with it (through pass-through filter sections,
+    the weighted columns then dropped), so that a run with ``comfort_weighting=None`` reuses
+    the compiled kernel of the default run instead of compiling one of its own."""
+    return summary_keys(True) if tuple(metrics) == summary_keys(False) else tuple(metrics)
+
+
 def prepare(plan: RunPlan, block: int = build.BLOCK):
     """(the compiled kernel, its arguments, (histories, summary, flags) outputs) of the batch:
-    everything but the call itself."""
+    everything but the call itself; the summary has a column per ``streamed_metrics``."""
     n = plan.n_cases
     samples = plan.time.size
     road_z, road_v, road_of_case = road_table(plan)
-    outputs = (np.empty((len(plan.keep), n, samples)), np.empty((n, len(plan.metrics))),
+    metrics = streamed_metrics(plan.metrics)
+    outputs = (np.empty((len(plan.keep), n, samples)), np.empty((n, len(metrics))),
                np.zeros((n, N_FLAGS), dtype=np.int64))
     histories, summary, flags = outputs
     kernel = build.kernel(type(plan.controller), plan.on_off, type(plan.damper), plan.integrator,
-                          plan.metrics, plan.law_parameters.shape[1],
+                          metrics, plan.law_parameters.shape[1],
                           plan.damper_parameters.shape[1], block)
     arguments = (plan.car_values, plan.law_parameters, plan.control,
                  np.array([plan.period_steps, plan.delay_steps], dtype=np.int64), plan.sensing,
@@ -83,9 +93,10 @@ def run(plan: RunPlan, block: int = build.BLOCK):
     """(histories (n_keep, n, n_samples), summary (n, len(plan.metrics)) over the samples from
     ``plan.warm_steps`` on, flags (n, N_FLAGS) over the whole run) of the batch; ``block``
     cases advance in lockstep (no result depends on it)."""
-    kernel, arguments, outputs = prepare(plan, block)
+    kernel, arguments, (histories, summary, flags) = prepare(plan, block)
     kernel(*arguments)
-    return outputs
+    columns = [streamed_metrics(plan.metrics).index(key) for key in plan.metrics]
+    return histories, np.ascontiguousarray(summary[:, columns]), flags
 
 
 def out_of_range_messages(flags, plan: RunPlan):

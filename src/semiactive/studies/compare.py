@@ -508,10 +508,9 @@ def run_comparison(settings: CompareSettings | None = None) -> ComparisonTable:
 
 
 def _jerk_grid_ratio(setup, entry, settings):
-    """Peak body jerk on the chirp at dt / 2 over that at dt [-]. The runs stream the default
-    summary, as the road runs do, so that they reuse those runs' compiled kernel."""
-    peaks = [simulate(setup.car, entry.damper, entry.law, roads.Chirp(), dt=dt,
-                      signals=[]).summary["body_jerk_peak"][0]
+    """Peak body jerk on the chirp at dt / 2 over that at dt [-]."""
+    peaks = [simulate(setup.car, entry.damper, entry.law, roads.Chirp(), dt=dt, signals=[],
+                      comfort_weighting=None).summary["body_jerk_peak"][0]
              for dt in (settings.dt, settings.dt / 2)]
     return float(peaks[1] / peaks[0])
 

@@ -227,7 +227,7 @@ def periodic_run(car: QuarterCar, damper, law, frequency: float, amplitude: floa
     result = simulate(car, damper, law, roads.Sine(amplitude, frequency),
                       duration=periods * steps * step, dt=step, initial_state=initial_state,
                       signals=["road_displacement", *freq.OUTPUTS, *STATE_SIGNALS],
-                      method=method)
+                      comfort_weighting=None, method=method)
     settle = (periods - measure_periods) / frequency - 0.5 * step
     gains, _ = freq.steady_state_gains(result.time, result["road_displacement"],
                                        {name: result[name] for name in freq.OUTPUTS},

@@ -176,7 +176,7 @@ def frequency_response(car: QuarterCar, damper, controller, frequencies=None, am
     duration = math.ceil((settle_time + window) / dt - 1e-9) * dt
     road = roads.Sine(amplitude=amplitude[:, None], frequency=frequency[None, :])
     result = simulate(car, damper, controller, road, duration=duration, dt=dt,
-                      signals=["road_displacement", *OUTPUTS])
+                      signals=["road_displacement", *OUTPUTS], comfort_weighting=None)
     cases = np.broadcast_to(frequency[None, :], (amplitude.size, frequency.size)).reshape(-1)
     gains, periods = steady_state_gains(result.time, result["road_displacement"],
                                         {name: result[name] for name in OUTPUTS}, cases,
