@@ -271,7 +271,7 @@ SIZING_RULES = ("consistent", "turbulent")
 
 # layout of Hydraulic.vector()
 (_MAX_SPEED, _AREA, _VALVE, _BYPASS, _LEAKAGE, _DENSITY, _VISCOSITY, _CQ_MAX,
- _CRITICAL) = range(9)
+ _CRITICAL, _SPEED_SCALE) = range(10)
 
 
 @numba.njit(inline="always")
@@ -281,7 +281,8 @@ def _hydraulic_target(demand, q):
 
 @numba.njit(inline="always")
 def _hydraulic_table_force(velocity, opening, q, table):
-    return -velocity * hydraulics.table_coefficient(table, q[_MAX_SPEED], velocity, opening)
+    return -velocity * hydraulics.scaled_table_coefficient(table, q[_SPEED_SCALE], velocity,
+                                                            opening)
 
 
 @numba.njit(inline="always")
@@ -293,7 +294,7 @@ def _hydraulic_exact_force(velocity, opening, q, table):
 
 @numba.njit(inline="always")
 def _hydraulic_coefficient(velocity, opening, q, table):
-    return hydraulics.table_coefficient(table, q[_MAX_SPEED], velocity, opening)
+    return hydraulics.scaled_table_coefficient(table, q[_SPEED_SCALE], velocity, opening)
 
 
 @numba.njit(inline="always")
@@ -466,7 +467,8 @@ class Hydraulic(Damper):
         area, valve, bypass = self._geometry()
         return np.array([self.max_speed, area, valve, bypass, self.leakage_fraction,
                          self.density, self.kinematic_viscosity, self.max_flow_coefficient,
-                         self.critical_flow_number], dtype=float)
+                         self.critical_flow_number,
+                         (hydraulics.TABLE_SPEED_POINTS - 1) / self.max_speed], dtype=float)
 
     def lookup_table(self):
         return self.table()

@@ -215,11 +215,19 @@ def table_coefficient(table, max_speed, speed, opening):
     how the copy of the kernel it sits in was optimised, and a freshly compiled kernel and the
     same kernel loaded from the cache differed in the last bits.
     """
+    return scaled_table_coefficient(table, (table.shape[0] - 1) / max_speed, speed, opening)
+
+
+@numba.njit(cache=True, fastmath=False)
+def scaled_table_coefficient(table, speed_scale, speed, opening):
+    """``table_coefficient`` with the speed scale (rows - 1) / max_speed [s/m] given, as the
+    engine gives it from the damper's vector: no division per lookup (one per lane and
+    Runge-Kutta stage cost as much as the rest of the lookup's arithmetic)."""
     rows, columns = table.shape
     u = math.sqrt(min(max(opening, 0.0), 1.0)) * (columns - 1)
     j = min(int(u), columns - 2)
     t = u - j
-    s = min(abs(speed) * ((rows - 1) / max_speed), rows - 1.0)  # no division on the speed path
+    s = min(abs(speed) * speed_scale, rows - 1.0)
     i = min(int(s), rows - 2)
     s -= i
     # unsigned indices (never negative here): no wrap-around code for negative ones
@@ -514,7 +522,11 @@ def equivalent_damping_coefficient(velocity, active_area, damping_valve_diameter
     return np.where(moving, ratio, np.asarray(active_area) ** 2 / conductance)[()]
 
 
-def damping_table_grid(max_speed, speed_points=401, opening_points=81):
+TABLE_SPEED_POINTS = 401
+"""Speeds of the engine's hydraulic tables (``damping_table``'s default) [-]."""
+
+
+def damping_table_grid(max_speed, speed_points=TABLE_SPEED_POINTS, opening_points=81):
     """Grid of ``damping_table``: speeds uniform in [0, max_speed], openings uniform in
     sqrt(k), i.e. clustered near k = 0 where c_eq falls fastest.
 
@@ -538,7 +550,7 @@ def damping_table(max_speed, active_area, damping_valve_diameter, bypass_diamete
                   density=DAMPER_OIL_DENSITY, kinematic_viscosity=DAMPER_OIL_KINEMATIC_VISCOSITY,
                   max_flow_coefficient=MAX_FLOW_COEFFICIENT,
                   critical_flow_number=CRITICAL_FLOW_NUMBER, leakage_fraction=0.0,
-                  speed_points=401, opening_points=81):
+                  speed_points=TABLE_SPEED_POINTS, opening_points=81):
     """Exact c_eq [N s/m] on ``damping_table_grid``, for ``table_coefficient`` in loops.
 
     c_eq is even in v and flat at v = 0, and smooth in sqrt(k). On the seed damper (max_speed
