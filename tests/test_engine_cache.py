@@ -72,8 +72,8 @@ def test_every_edit_is_seen_by_the_next_run(tmp_path):
     assert flipped["hydraulic"] != pytest.approx(before["hydraulic"], rel=1e-6)  # its law too
 
     # a function the kernel inlines from another file: the hydraulic table lookup
-    _edit(copy / "hydraulics.py", "    return ((1.0 - s) * ((1.0 - t) * table[i, j]",
-          "    return 2.0 * ((1.0 - s) * ((1.0 - t) * table[i, j]")
+    _edit(copy / "hydraulics.py", "    return ((1.0 - s) * ((1.0 - t) * table[i0, j0]",
+          "    return 2.0 * ((1.0 - s) * ((1.0 - t) * table[i0, j0]")
     doubled = _run(root, cache)
     assert doubled["hydraulic"] != pytest.approx(before["hydraulic"], rel=1e-3)
 
