@@ -306,7 +306,7 @@ def run_batch(inverse_body, kinematics, seat_row, car, law_parameters, control, 
     for b in numba.prange(n_blocks):  # one index type, as type inference gave it:
         # the parallel lowering's own (unsigned) would compile run_block twice
         run_block(np.int64(b), inverse_body, kinematics, seat_row, car, law_parameters, control,
-                  timing, damper_parameters, tables, table_of, levels, time_constant, road_z, road_v,
-                  road_of, preview_of, preview_available, keep, histories, body_histories,
+                  timing, damper_parameters, tables, table_of, levels, time_constant, road_z,
+                  road_v, road_of, preview_of, preview_available, keep, histories, body_histories,
                   summary, body_summary, flags, sos, sos_rotation, static_load, dt, warm_steps,
                   lane_case, lane_writes)
