@@ -199,16 +199,21 @@ def test_loops_and_jumps_are_found_on_a_constructed_case():
     assert hy.jumps(f, 230.0 + f, 0.05) == []
 
 
-def test_bisection_finds_where_a_monotone_test_stops_holding():
-    calls = []
+def test_the_end_search_from_the_last_candidate_finds_where_a_monotone_test_stops_holding():
+    for end in (38, 37, 30, 13, 0):
+        calls = []
 
-    def holds(i):
-        calls.append(i)
-        return i <= 13
-    assert hy._bisect(list(range(40)), holds) == (13, 14)
-    assert len(set(calls)) <= 8
-    assert hy._bisect(list(range(5)), lambda i: True) is None
-    assert hy._bisect(list(range(5)), lambda i: False) is None
+        def holds(i):
+            calls.append(i)
+            return i <= end
+        assert hy.bracket_from_end(40, holds) == (end, end + 1)
+        # 1, 2, 4, ... steps from the top, then bisection: few runs near the top, and never
+        # more than twice a bisection's
+        assert len(calls) <= 2 + 2 * (39 - end).bit_length()
+        assert calls[0] == 39 and len(set(calls)) == len(calls)
+    assert hy.bracket_from_end(5, lambda i: True) is None
+    assert hy.bracket_from_end(5, lambda i: False) is None
+    assert hy.bracket_from_end(1, lambda i: False) is None
 
 
 def test_branches_are_classified_by_the_mean_deflection():
@@ -293,6 +298,23 @@ def test_hysteresis_study_verdicts_follow_its_runs():
         assert values["body_acceleration"] == pytest.approx(
             probe.gains_by_branch("body_acceleration")[branch]
             / study.passive_at(7.5, "body_acceleration"))
+
+
+def test_the_reference_runs_give_the_same_results_in_one_process_or_several():
+    common = dict(frequency_low=7.3, frequency_high=7.7, frequency_step=0.1, dt=5e-4,
+                  first_periods=300, settle_periods=100, measure_periods=5,
+                  probe_frequencies=(7.5,), random_starts=0, probe_periods=100,
+                  reference_periods=12)
+    alone = hy.run_hysteresis(hy.HysteresisSettings(workers=1, **common))
+    pooled = hy.run_hysteresis(hy.HysteresisSettings(workers=2, **common))
+    for end in ("symmetric_end", "offset_end"):
+        assert getattr(alone, end).tested  # reference runs were made
+        assert getattr(pooled, end) == getattr(alone, end)
+    assert alone.probes[0].reference  # each branch reached was continued
+    for branch, solution in alone.probes[0].reference.items():
+        other = pooled.probes[0].reference[branch]
+        assert other.gains == solution.gains and other.method == "reference"
+        np.testing.assert_array_equal(other.end_state, solution.end_state)
 
 
 # --- the command line -----------------------------------------------------------------------------

@@ -191,10 +191,9 @@ def evaluate_segments(segments, time, n_states):
     states = np.empty((n_states, time.size))
     demand = np.empty(time.size)
     starts = np.array([segment[0] for segment in segments])
-    which = np.searchsorted(starts, time, side="right") - 1
-    for j, (_, dense, d) in enumerate(segments):
-        mask = which == j
-        if mask.any():
-            states[:, mask] = dense(time[mask])[:n_states]
-            demand[mask] = d
+    bounds = np.append(np.searchsorted(time, starts, side="left"), time.size)
+    for (_, dense, d), first, end in zip(segments, bounds[:-1], bounds[1:]):
+        if end > first:  # the samples from this segment's start to the next one's
+            states[:, first:end] = dense(time[first:end])[:n_states]
+            demand[first:end] = d
     return states, demand

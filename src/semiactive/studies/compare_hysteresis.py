@@ -12,11 +12,15 @@ both exist. This module settles it:
   grid); ``hysteresis_loops``: where the two sweeps end on different solutions;
 - ``probe_starts``: at a few frequencies, starts from rest, from both sweep solutions, their
   mirror images (-x(t + T/2) is a solution too), scaled copies and random states;
-- ``reference_branch_ends``: the sampled (fixed-step) switching can stabilise or create
+- ``reference_branch_end``: the sampled (fixed-step) switching can stabilise or create
   solutions near a bifurcation, so where each solution stops existing is decided with the
   event-located reference solver (continuous-time switching): the symmetric solution by
   whether a small offset grows or dies over ``reference_periods``, the offset one by whether
-  it persists; found by bisection on the sweep grid.
+  it persists; searched on the sweep grid from where the compiled engine lost the solution.
+
+The reference runs (seconds each, the study's largest cost) are independent of each other but
+for the steps of one search, so they run in ``workers`` processes: each probe's continuation
+is one job and each search another; every run gives the same result in any process.
 
 A solution is "symmetric" when its mean suspension deflection is ~0, "offset" when the
 suspension settles compressed (or, its mirror, extended) on average: the law then switches
@@ -28,8 +32,11 @@ Compute only; figures and HTML are in ``report.compare_figures`` and
 
 from __future__ import annotations
 
+import multiprocessing
+import os
 import time
-from dataclasses import dataclass
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -93,6 +100,8 @@ class HysteresisSettings:
         as two solutions [-]
     offset_tolerance : float - |mean suspension deflection| / amplitude above which a solution
         is offset from the neutral position [-]
+    workers : int or None - processes running the reference runs; None: one per core the
+        process may use (no result depends on it) [-]
     """
 
     car: str = "goszczak2020"
@@ -116,6 +125,7 @@ class HysteresisSettings:
     jump_tolerance: float = 0.05
     loop_tolerance: float = 0.02
     offset_tolerance: float = 0.2
+    workers: int | None = None
 
     def __post_init__(self):
         owner = "HysteresisSettings"
@@ -130,6 +140,8 @@ class HysteresisSettings:
         check_integers(owner, self, {"first_periods": 2, "settle_periods": 2,
                                      "measure_periods": 1, "random_starts": 0,
                                      "probe_periods": 2, "seed": 0, "reference_periods": 10})
+        if self.workers is not None:
+            check_integers(owner, self, {"workers": 1})
         if not isinstance(self.reference, bool):
             raise ParameterError(f"{owner}: `reference`={self.reference!r} must be True or "
                                  "False")
@@ -147,6 +159,11 @@ class HysteresisSettings:
         probes = np.atleast_1d(check_number(owner, "probe_frequencies", self.probe_frequencies,
                                             "positive", "Hz"))
         object.__setattr__(self, "probe_frequencies", tuple(float(f) for f in probes))
+
+    @property
+    def processes(self) -> int:
+        """The reference runs' processes: ``workers``, or the cores this process may use [-]."""
+        return self.workers or len(os.sched_getaffinity(0))
 
     @property
     def frequencies(self) -> np.ndarray:
@@ -396,8 +413,8 @@ def probe_starts(car, damper, law, frequency, up: PeriodicSolution, down: Period
                  settings: HysteresisSettings) -> Probe:
     """Start at ``frequency`` from rest, from the up- and down-sweep solutions there, their
     mirror images, scaled copies and ``settings.random_starts`` random states (uniform within
-    twice the largest |state| of the two solutions, seeded); continue the first start of each
-    branch reached with the reference solver when ``settings.reference``."""
+    twice the largest |state| of the two solutions, seeded), with the compiled engine; the
+    probe's ``reference`` is empty (``probe_continuations`` gives its runs)."""
     s = settings
     rng = np.random.default_rng([s.seed, round(frequency * 1e6)])
     scale = 2.0 * np.max(np.abs([up.end_state, down.end_state, up.half_period_state,
@@ -413,16 +430,16 @@ def probe_starts(car, damper, law, frequency, up: PeriodicSolution, down: Period
     starts = tuple(ProbeStart(label, np.asarray(state, float), periodic_run(
         car, damper, law, frequency, s.amplitude, state, s.probe_periods, s.measure_periods,
         s.dt, s.offset_tolerance)) for label, state in states)
-    reference = {}
-    if s.reference:
-        for start in starts:
-            branch = start.solution.branch
-            if branch not in reference:
-                reference[branch] = periodic_run(
-                    car, damper, law, frequency, s.amplitude, start.solution.end_state,
-                    s.reference_periods, s.measure_periods, s.dt, s.offset_tolerance,
-                    method="reference")
-    return Probe(float(frequency), starts, reference)
+    return Probe(float(frequency), starts, {})
+
+
+def probe_continuations(probe: Probe) -> dict[str, np.ndarray]:
+    """branch -> the end state of the probe's first start that reached it: where the
+    reference solver continues each branch reached [m, m/s, m, m/s]."""
+    out = {}
+    for start in probe.starts:
+        out.setdefault(start.solution.branch, start.solution.end_state)
+    return out
 
 
 @dataclass(frozen=True)
@@ -442,20 +459,22 @@ class BranchEnd:
     tested: tuple
     bracket: tuple | None
 
-    @property
-    def holds_everywhere(self) -> bool:
-        """True when the solution held at every tested frequency [-]."""
-        return all(holds for _, holds, _ in self.tested)
 
-
-def _bisect(candidates, holds):
-    """Index bracket (last holding, first failing) of a sequence that holds, then fails, by
-    bisection; ``holds(i)`` is evaluated on the candidates it needs; None if no change."""
-    if not holds(0):
+def bracket_from_end(count: int, holds):
+    """Index bracket (last holding, first failing) of candidates 0 .. count - 1 that hold, then
+    fail, searched from the last one (the compiled engine's end of the solution, near which the
+    reference's end usually lies): steps of 1, 2, 4, ... down until one holds, then bisection;
+    ``holds(i)`` is evaluated only where needed; None when the last holds or none does."""
+    high, step = count - 1, 1
+    if holds(high):
         return None
-    if holds(len(candidates) - 1):
-        return None
-    low, high = 0, len(candidates) - 1
+    while True:
+        low = max(high - step, 0)
+        if holds(low):
+            break
+        if low == 0:
+            return None
+        high, step = low, 2 * step
     while high - low > 1:
         middle = (low + high) // 2
         if holds(middle):
@@ -465,43 +484,57 @@ def _bisect(candidates, holds):
     return low, high
 
 
-def reference_branch_ends(car, damper, law, up: Sweep, down: Sweep,
-                          settings: HysteresisSettings) -> tuple[BranchEnd, BranchEnd]:
-    """The upper end of the symmetric solution (from the up sweep, with an offset of
-    ``perturbation`` x amplitude added to the body displacement) and the lower end of the
-    offset solution (from the down sweep) in continuous-time switching, by bisection over the
-    grid frequencies where the compiled engine found them."""
+def branch_candidates(branch: str, up: Sweep, down: Sweep) -> list[PeriodicSolution]:
+    """Where the compiled engine has ``branch`` ("symmetric": the up sweep's symmetric
+    solutions, increasing frequency; "offset": the down sweep's offset ones, decreasing), so
+    that the last candidate is where it lost the solution."""
+    if branch == "symmetric":
+        return [x for x in up.solutions if x.branch == "symmetric"]
+    return [x for x in down.solutions if x.branch != "symmetric"][::-1]
+
+
+def reference_branch_end(car, damper, law, branch: str, candidates: list,
+                         settings: HysteresisSettings) -> BranchEnd:
+    """Where ``branch`` ("symmetric": its upper end, from the up sweep's solutions with an
+    offset of ``perturbation`` x amplitude added to the body displacement; "offset": its
+    lower end, from the down sweep's) stops holding in continuous-time switching, searched
+    over ``candidates`` (``branch_candidates``) by ``bracket_from_end``."""
     s = settings
-    ends = []
-    for branch, sweep, upward in (("symmetric", up, True), ("offset", down, False)):
-        candidates = [x for x in sweep.solutions if (x.branch == "symmetric") == (
-            branch == "symmetric")]
-        if not upward:
-            candidates = candidates[::-1]  # from the top of the offset branch downwards
-        tested, cache = [], {}
+    tested, cache = [], {}
 
-        def holds(i, candidates=candidates, branch=branch, tested=tested, cache=cache):
-            if i not in cache:
-                start = candidates[i]
-                state = start.end_state.copy()
-                if branch == "symmetric":
-                    state[0] += s.perturbation * s.amplitude
-                run = periodic_run(car, damper, law, start.frequency, s.amplitude, state,
-                                   s.reference_periods, s.measure_periods, s.dt,
-                                   s.offset_tolerance, method="reference")
-                if branch == "symmetric":
-                    measure = run.offset_growth()
-                    cache[i] = measure < 1.0
-                else:
-                    measure = abs(run.mean_deflection) / abs(start.mean_deflection)
-                    cache[i] = measure >= 0.5
-                tested.append((start.frequency, bool(cache[i]), float(measure)))
-            return cache[i]
+    def holds(i):
+        if i not in cache:
+            start = candidates[i]
+            state = start.end_state.copy()
+            if branch == "symmetric":
+                state[0] += s.perturbation * s.amplitude
+            run = periodic_run(car, damper, law, start.frequency, s.amplitude, state,
+                               s.reference_periods, s.measure_periods, s.dt,
+                               s.offset_tolerance, method="reference")
+            if branch == "symmetric":
+                measure = run.offset_growth()
+                cache[i] = measure < 1.0
+            else:
+                measure = abs(run.mean_deflection) / abs(start.mean_deflection)
+                cache[i] = measure >= 0.5
+            tested.append((start.frequency, bool(cache[i]), float(measure)))
+        return cache[i]
 
-        bracket = _bisect(candidates, holds) if candidates else None
-        ends.append(BranchEnd(branch, tuple(sorted(tested)), None if bracket is None else (
-            candidates[bracket[0]].frequency, candidates[bracket[1]].frequency)))
-    return ends[0], ends[1]
+    bracket = bracket_from_end(len(candidates), holds) if candidates else None
+    return BranchEnd(branch, tuple(sorted(tested)), None if bracket is None else (
+        candidates[bracket[0]].frequency, candidates[bracket[1]].frequency))
+
+
+def run_jobs(jobs: list, processes: int) -> list:
+    """The results of ``jobs`` (function, positional arguments), in order: in this process
+    when ``processes`` is 1 or there is one job, else in a pool of that many fresh (spawned)
+    processes, the longest jobs given first."""
+    if processes == 1 or len(jobs) <= 1:
+        return [function(*args) for function, args in jobs]
+    context = multiprocessing.get_context("spawn")  # no fork of numba's threads
+    with ProcessPoolExecutor(min(processes, len(jobs)), mp_context=context) as pool:
+        futures = [pool.submit(function, *args) for function, args in jobs]
+        return [future.result() for future in futures]
 
 
 @dataclass(frozen=True)
@@ -649,8 +682,22 @@ def run_hysteresis(settings: HysteresisSettings | None = None) -> HysteresisStud
                                         (s.amplitude,), window=5.0, dt=s.dt)
     probes = tuple(probe_starts(car, damper, law, up.at(f).frequency, up.at(f), down.at(f), s)
                    for f in s.probe_frequencies)
-    ends = (reference_branch_ends(car, damper, law, up, down, s) if s.reference
-            else (None, None))
+    ends = (None, None)
+    if s.reference:
+        searches = [(reference_branch_end, (car, damper, law, branch,
+                                            branch_candidates(branch, up, down), s))
+                    for branch in ("symmetric", "offset")]
+        continuations = [(p, branch, (car, damper, law, p.frequency, s.amplitude, state,
+                                      s.reference_periods, s.measure_periods, s.dt,
+                                      s.offset_tolerance, "reference"))
+                         for p in probes for branch, state in probe_continuations(p).items()]
+        results = run_jobs(searches + [(periodic_run, args) for *_, args in continuations],
+                           s.processes)
+        ends = tuple(results[:2])
+        reference = {p.frequency: {} for p in probes}
+        for (p, branch, _), solution in zip(continuations, results[2:]):
+            reference[p.frequency][branch] = solution
+        probes = tuple(replace(p, reference=reference[p.frequency]) for p in probes)
     return HysteresisStudy(
         s, up, down, rest, rest_wide, freq.analytic_gains(car, s.c_max, grid),
         hysteresis_loops(grid, up.all_gains(), down.all_gains(), s.loop_tolerance),
