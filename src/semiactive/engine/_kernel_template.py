@@ -151,13 +151,19 @@ def _sensed_control(WS, l, table, sensing, estimator, case, k, first):
                     WS[R_MAX_CHANGE, l], first)
 
 
+@numba.njit(inline="always")
+def _demand(WS, l, delayed):
+    """The demand [-] acting on lane ``l`` now: the delay line's (``delayed``) or the held."""
+    return WS[R_DEMAND, l] if delayed else WS[R_HELD, l]
+
+
 @numba.njit
 def _record(WS, l, table, histories, keep, i, k, first, delayed, dt):
     """Write the kept signals of lane ``l`` (case ``i``) at step ``k`` into ``histories``."""
     x, vx, y, vy, z, vz = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l], WS[R_Z, l], WS[R_VZ, l]
     k1, k2, c2 = WS[R_CAR + 2, l], WS[R_CAR + 3, l], WS[R_CAR + 4, l]
     q = _damper_vector(WS, l)
-    demand = WS[R_DEMAND, l] if delayed else WS[R_HELD, l]
+    demand = _demand(WS, l, delayed)
     target = damper_target(demand, q)
     actuator = target if (WS[R_TAU, l] == 0.0 or first) else WS[R_ACTUATOR, l]
     fd = damper_force(vx - vy, actuator, q, table)
@@ -202,8 +208,7 @@ def _actuate(WS, l, table, first, law_in_loop, delayed):
     fresh = _exact_control(WS, l, table, first)
     held = fresh if law_in_loop else WS[R_HELD, l]
     WS[R_HELD, l] = held
-    demand = WS[R_DEMAND, l] if delayed else held
-    target = damper_target(demand, q)
+    target = damper_target(_demand(WS, l, delayed), q)
     actuator = target if (WS[R_TAU, l] == 0.0 or first) else WS[R_ACTUATOR, l]
     return target, actuator
 
@@ -216,7 +221,7 @@ def _sample(WS, l, table, fd, actuator, first, delayed, f0, f1, f2, f3, dt):
     x, vx, y, vy, z, vz = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l], WS[R_Z, l], WS[R_VZ, l]
     k1, k2, c2, inv_m1, inv_m2 = WS[R_CAR + 2, l], WS[R_CAR + 3, l], WS[R_CAR + 4, l], WS[R_INV_M1, l], WS[R_INV_M2, l]
     q = _damper_vector(WS, l)
-    demand = WS[R_DEMAND, l] if delayed else WS[R_HELD, l]
+    demand = _demand(WS, l, delayed)
     v = vx - vy
     if DAMPER_HAS_RANGE:
         WS[R_OUT, l] += 1.0 if damper_out_of_range(v, q) else 0.0
