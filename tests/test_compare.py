@@ -300,6 +300,22 @@ def test_hysteresis_study_verdicts_follow_its_runs():
             / study.passive_at(7.5, "body_acceleration"))
 
 
+def test_the_reference_jobs_run_in_processes_from_a_script_without_a_main_guard(tmp_path):
+    """A study called at a script's top level (no ``if __name__ == "__main__"``) must not
+    start itself again in the worker processes."""
+    script = tmp_path / "study.py"
+    script.write_text("import math, os\n"
+                      "from semiactive.studies import compare_hysteresis as hy\n"
+                      "print('started', flush=True)\n"
+                      "jobs = [(os.getpid, ())] * 2 + [(math.sqrt, (9.0,))]\n"
+                      "pids = hy.run_jobs(jobs, 2)\n"
+                      "print(pids[-1], os.getpid() not in pids[:2])\n")
+    done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                          timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["started", "3.0", "True"]
+
+
 def test_the_reference_runs_give_the_same_results_in_one_process_or_several():
     common = dict(frequency_low=7.3, frequency_high=7.7, frequency_step=0.1, dt=5e-4,
                   first_periods=300, settle_periods=100, measure_periods=5,

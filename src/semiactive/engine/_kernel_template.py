@@ -208,7 +208,9 @@ def _actuate(WS, l, table, first, law_in_loop, delayed):
     fresh = _exact_control(WS, l, table, first)
     held = fresh if law_in_loop else WS[R_HELD, l]
     WS[R_HELD, l] = held
-    target = damper_target(_demand(WS, l, delayed), q)
+    # ``held`` as a value, not ``_demand``'s second load: a select of two loads becomes one
+    # load from a selected address, which keeps this lane loop scalar (2.5x slower)
+    target = damper_target(WS[R_DEMAND, l] if delayed else held, q)
     actuator = target if (WS[R_TAU, l] == 0.0 or first) else WS[R_ACTUATOR, l]
     return target, actuator
 

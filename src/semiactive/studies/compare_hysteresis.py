@@ -32,12 +32,11 @@ Compute only; figures and HTML are in ``report.compare_figures`` and
 
 from __future__ import annotations
 
-import multiprocessing
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, replace
 
+import loky
 import numpy as np
 
 from .. import control, dampers, roads
@@ -527,14 +526,15 @@ def reference_branch_end(car, damper, law, branch: str, candidates: list,
 
 def run_jobs(jobs: list, processes: int) -> list:
     """The results of ``jobs`` (function, positional arguments), in order: in this process
-    when ``processes`` is 1 or there is one job, else in a pool of that many fresh (spawned)
-    processes, the longest jobs given first."""
+    when ``processes`` is 1 or there is one job, else in loky's reusable pool of that many
+    processes (started fresh, not forked from this one with numba's threads; no
+    ``if __name__ == "__main__"`` guard needed in the caller's script; kept for the next
+    study), in the order given: the longest jobs first."""
     if processes == 1 or len(jobs) <= 1:
         return [function(*args) for function, args in jobs]
-    context = multiprocessing.get_context("spawn")  # no fork of numba's threads
-    with ProcessPoolExecutor(min(processes, len(jobs)), mp_context=context) as pool:
-        futures = [pool.submit(function, *args) for function, args in jobs]
-        return [future.result() for future in futures]
+    pool = loky.get_reusable_executor(max_workers=min(processes, len(jobs)))
+    futures = [pool.submit(function, *args) for function, args in jobs]
+    return [future.result() for future in futures]
 
 
 @dataclass(frozen=True)
