@@ -1,8 +1,9 @@
 """The compiled code is keyed on everything it compiles: an edit of a law, of the hydraulic
 table lookup the kernel inlines from another file, or of the summary table is seen by the
-next process (on a copy of the package, with its own cache directory); and a kernel loaded
-from the cache gives the bits of the process that compiled it (sweeps promise the same bits
-in-process and on a cluster, whose workers load cached kernels)."""
+next process (on a copy of the package, with its own cache directory); a kernel is compiled
+by a worker process and run from the cache; and a kernel loaded from the cache gives the bits
+of a process that compiled it itself (sweeps promise the same bits in-process and on a
+cluster, whose workers load cached kernels)."""
 
 import json
 import pathlib
@@ -20,6 +21,8 @@ SCRIPT = r"""
 import json, sys
 import numpy as np
 import semiactive as sa
+import semiactive.engine.build
+semiactive.engine.build.COMPILE_IN_WORKER = sys.argv[1:] != ["here"]
 car = sa.parameter_set("goszczak2020")
 road = sa.roads.Chirp(end_frequency=1.5)
 seed = sa.simulate(car, sa.dampers.TwoState(22.0, 2200.0), sa.control.SignSwitching(), road,
@@ -35,13 +38,16 @@ print(json.dumps({
     "keys": sorted(seed.summary),
     "wheel_rms": float(np.sqrt(np.mean(seed["wheel_acceleration"] ** 2))),
     "wheel_summary": float(seed.summary["wheel_acceleration_rms"][0])
-    if "wheel_acceleration_rms" in seed.summary else None}))
+    if "wheel_acceleration_rms" in seed.summary else None,
+    "compiled_here": sum(sum(module.run_batch.stats.cache_misses.values())
+                         for name, module in list(sys.modules.items())
+                         if name.startswith("semiactive._generated."))}))
 """
 
 
-def _run(root, cache):
+def _run(root, cache, *arguments):
     completed = subprocess.run(
-        [sys.executable, "-c", SCRIPT], capture_output=True, text=True, check=True,
+        [sys.executable, "-c", SCRIPT, *arguments], capture_output=True, text=True, check=True,
         env={"PYTHONPATH": str(root), "SEMIACTIVE_CACHE_DIR": str(cache), "PATH": "/usr/bin"})
     return json.loads(completed.stdout.strip().splitlines()[-1])
 
@@ -61,8 +67,12 @@ def test_every_edit_is_seen_by_the_next_run(tmp_path):
     before = _run(root, cache)
     assert before["package"].startswith(str(root))
     assert before["wheel_summary"] is None
+    assert before["compiled_here"] == 0  # compiled by a worker, run from the cache
     again = _run(root, cache)  # warm cache: the same numbers, every bit of every metric
     assert again == before
+    here = _run(root, tmp_path / "cache-here", "here")  # compiled in the running process
+    assert here["compiled_here"] == 2
+    assert {**here, "compiled_here": 0} == before
 
     # a law: the seed's switching function with its sign flipped
     _edit(copy / "control" / "seed.py", "return m[DEFLECTION] * m[DEFLECTION_VELOCITY]",

@@ -70,14 +70,16 @@ def _prune():
 
 
 @contextmanager
-def keyed_numba_cache():
-    """Make ``numba.njit(cache=True)`` decorations inside the block cache into ``CACHE_DIR``
-    (the user's own numba cache setting is restored afterwards)."""
+def keyed_numba_cache(directory: pathlib.Path | None = None):
+    """Make ``numba.njit(cache=True)`` decorations inside the block cache into ``directory``
+    (default ``CACHE_DIR``; a worker process is given its parent's) (the user's own numba
+    cache setting is restored afterwards)."""
     previous = numba.config.CACHE_DIR
-    if not CACHE_DIR.exists():
-        CACHE_DIR.mkdir(parents=True, exist_ok=True)
+    directory = CACHE_DIR if directory is None else pathlib.Path(directory)
+    if not directory.exists():
+        directory.mkdir(parents=True, exist_ok=True)
         _prune()
-    numba.config.CACHE_DIR = str(CACHE_DIR)
+    numba.config.CACHE_DIR = str(directory)
     try:
         yield
     finally:

@@ -63,6 +63,7 @@ damper_coefficient = _Damper.coefficient_law
 damper_out_of_range = _Damper.out_of_range_law
 DAMPER_HAS_RANGE = False
 ACTUATOR_IS_OPENING = False
+IMPORTABLE = True
 INTEGRATOR = EXACT
 BLOCK = 16
 CHUNK = 32

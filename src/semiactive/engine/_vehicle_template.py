@@ -48,6 +48,7 @@ damper_coefficient = _Damper.coefficient_law
 damper_out_of_range = _Damper.out_of_range_law
 DAMPER_HAS_RANGE = False
 ACTUATOR_IS_OPENING = False
+IMPORTABLE = True
 BLOCK = 16
 CHUNK = 32
 N_ACCUMULATORS = 1

@@ -21,6 +21,9 @@ import sys
 import tempfile
 import uuid
 
+import loky
+import numba
+
 from .. import _compiled
 from . import vehicle_code
 from ..dampers import Damper
@@ -79,8 +82,18 @@ def _header(law_class, on_off, damper_class, key):
         "damper_out_of_range = _Damper.out_of_range_law",
         f"DAMPER_HAS_RANGE = {damper_class.out_of_range_law is not Damper.out_of_range_law}",
         f"ACTUATOR_IS_OPENING = {bool(getattr(damper_class, 'actuator_is_opening', False))}",
+        f"IMPORTABLE = {importable(law_class) and importable(damper_class)}",
     ]
     return lines
+
+
+def importable(cls) -> bool:
+    """Whether a fresh process imports ``cls`` by its module and name (not a class of
+    ``__main__``, of a function's body or of ``exec``), so that a worker can compile its
+    kernel."""
+    module = sys.modules.get(cls.__module__)
+    return (cls.__module__ != "__main__" and module is not None
+            and getattr(module, cls.__qualname__, None) is cls)
 
 
 ACCELERATIONS = {"body_acceleration", "wheel_acceleration"}
@@ -257,10 +270,54 @@ def _load(name, text):
         with os.fdopen(handle, "w") as stream:
             stream.write(text)
         os.replace(temporary, path)  # atomic: concurrent processes see a whole file
-    module_name = f"semiactive._generated.{name}"
+    return _import_generated(f"semiactive._generated.{name}", path, _compiled.CACHE_DIR)
+
+
+def _import_generated(module_name, path, cache_directory):
+    """Import the generated kernel module file ``path`` as ``module_name``, its compiled
+    functions cached in ``cache_directory``."""
     spec = importlib.util.spec_from_file_location(module_name, path)
     module = importlib.util.module_from_spec(spec)
     sys.modules[module_name] = module
-    with _compiled.keyed_numba_cache():
+    with _compiled.keyed_numba_cache(cache_directory):
         spec.loader.exec_module(module)
     return module
+
+
+COMPILE_IN_WORKER = True
+"""False: compile every kernel in the process that runs it (for debugging numba's compilation,
+and for the test that both ways give the same bits)."""
+
+
+def compiled(kernel, arguments):
+    """``kernel`` (a generated module's ``run_batch``) with its machine code for the types of
+    ``arguments`` loaded. A kernel not in the cache yet is compiled into the cache by a worker
+    process (loky's reusable pool, started once) and then loaded from there: machine code
+    compiled in the process that runs it runs 2-2.5x slower than the same kernel loaded from
+    the cache (measured; the cause is not found, see docs/engine.md), so a first run, a cold
+    ``make paper`` or a long sweep after an upgrade would pay that on every step. A kernel
+    whose law or damper a fresh process cannot import by name (``IMPORTABLE`` false), or
+    that the worker fails to compile, compiles here (its error, if any, raised here)."""
+    signature = tuple(numba.typeof(argument) for argument in arguments)
+    if signature in kernel.overloads:
+        return kernel
+    module = sys.modules[kernel.py_func.__module__]
+    path = pathlib.Path(module.__file__)
+    index = f"{path.stem}.{kernel.py_func.__name__}-*.nbi"  # numba's index of its cache files
+    if (COMPILE_IN_WORKER and module.IMPORTABLE
+            and not any(_compiled.CACHE_DIR.glob(f"*/{index}"))):
+        try:
+            pool = loky.get_reusable_executor(max_workers=1)
+            pool.submit(_compile_in_worker, module.__name__, str(path),
+                        str(_compiled.CACHE_DIR), signature).result()
+        except Exception:  # compiled below, where its error is raised
+            pass
+    kernel.compile(signature)
+    return kernel
+
+
+def _compile_in_worker(module_name, path, cache_directory, signature):
+    """In a worker process: compile the generated module's ``run_batch`` at ``path`` for
+    ``signature`` into ``cache_directory``."""
+    _import_generated(module_name, pathlib.Path(path), cache_directory).run_batch.compile(
+        signature)

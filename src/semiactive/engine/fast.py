@@ -86,7 +86,7 @@ def prepare(plan: RunPlan, block: int = build.BLOCK):
                  plan.initial_state, keep_indices(plan.keep), histories, summary, flags,
                  pad_sections(plan.sos), plan.static_load, plan.dt, plan.warm_steps,
                  *lane_cases(plan.table_of_case, block))
-    return kernel, arguments, outputs
+    return build.compiled(kernel, arguments), arguments, outputs
 
 
 def run(plan: RunPlan, block: int = build.BLOCK):

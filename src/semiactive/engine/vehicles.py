@@ -435,7 +435,7 @@ def prepare(plan: VehiclePlan, block: int = build.BLOCK):
                  *outputs,
                  pad_sections(plan.sos), pad_sections(plan.sos_rotation), plan.static_load,
                  plan.dt, plan.warm_steps, *lane_cases(group, block))
-    return kernel, arguments, outputs
+    return build.compiled(kernel, arguments), arguments, outputs
 
 
 def run(plan: VehiclePlan, block: int = build.BLOCK):
