@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import semiactive as sa
+from semiactive.engine import build
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -34,6 +35,8 @@ def test_a_new_law_is_one_class(capsys):
     assert np.array_equal(demand == 1.0, beyond)
     assert beyond[0].any() and not beyond[2].all()
     law = namespace["EndStop"](threshold=0.02)
+    # a class made by exec: a worker process could not import it, so it compiles here
+    assert not build.importable(type(law)) and build.importable(sa.control.SignSwitching)
     car, bump = namespace["car"], namespace["bump"]
     damper = sa.dampers.TwoState(c_min=300.0, c_max=3000.0)
     fast = sa.simulate(car, damper, law, bump, duration=2.0, signals=[])
