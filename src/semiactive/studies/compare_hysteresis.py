@@ -687,17 +687,18 @@ def run_hysteresis(settings: HysteresisSettings | None = None) -> HysteresisStud
         searches = [(reference_branch_end, (car, damper, law, branch,
                                             branch_candidates(branch, up, down), s))
                     for branch in ("symmetric", "offset")]
-        continuations = [(p, branch, (car, damper, law, p.frequency, s.amplitude, state,
+        continuations = [(i, branch, (car, damper, law, p.frequency, s.amplitude, state,
                                       s.reference_periods, s.measure_periods, s.dt,
                                       s.offset_tolerance, "reference"))
-                         for p in probes for branch, state in probe_continuations(p).items()]
+                         for i, p in enumerate(probes)
+                         for branch, state in probe_continuations(p).items()]
         results = run_jobs(searches + [(periodic_run, args) for *_, args in continuations],
                            s.processes)
         ends = tuple(results[:2])
-        reference = {p.frequency: {} for p in probes}
-        for (p, branch, _), solution in zip(continuations, results[2:]):
-            reference[p.frequency][branch] = solution
-        probes = tuple(replace(p, reference=reference[p.frequency]) for p in probes)
+        reference = [{} for _ in probes]  # by probe: two probes may share a grid frequency
+        for (i, branch, _), solution in zip(continuations, results[2:]):
+            reference[i][branch] = solution
+        probes = tuple(replace(p, reference=r) for p, r in zip(probes, reference))
     return HysteresisStudy(
         s, up, down, rest, rest_wide, freq.analytic_gains(car, s.c_max, grid),
         hysteresis_loops(grid, up.all_gains(), down.all_gains(), s.loop_tolerance),
