@@ -22,9 +22,16 @@ import json, sys
 import numpy as np
 import semiactive as sa
 import semiactive.engine.build
+from semiactive.simulate import compile_ahead
 semiactive.engine.build.COMPILE_IN_WORKER = sys.argv[1:] != ["here"]
 car = sa.parameter_set("goszczak2020")
 road = sa.roads.Chirp(end_frequency=1.5)
+if sys.argv[1:] == ["ahead"]:  # both kernels compiled at once by two workers, nothing run
+    compile_ahead(car, sa.dampers.TwoState(22.0, 2200.0), sa.control.SignSwitching(), road,
+                  dt=1e-3, signals=["wheel_acceleration"])
+    compile_ahead(car, sa.dampers.Hydraulic(critical_flow_number=1e6),
+                  sa.control.SignSwitching(), road, dt=1e-3, signals=[])
+    assert len(semiactive.engine.build._AHEAD) == 2
 seed = sa.simulate(car, sa.dampers.TwoState(22.0, 2200.0), sa.control.SignSwitching(), road,
                    dt=1e-3, signals=["wheel_acceleration"])
 hydraulic = sa.simulate(car, sa.dampers.Hydraulic(critical_flow_number=1e6),
@@ -39,6 +46,7 @@ print(json.dumps({
     "wheel_rms": float(np.sqrt(np.mean(seed["wheel_acceleration"] ** 2))),
     "wheel_summary": float(seed.summary["wheel_acceleration_rms"][0])
     if "wheel_acceleration_rms" in seed.summary else None,
+    "ahead_left": len(semiactive.engine.build._AHEAD),
     "compiled_here": sum(sum(module.run_batch.stats.cache_misses.values())
                          for name, module in list(sys.modules.items())
                          if name.startswith("semiactive._generated."))}))
@@ -73,6 +81,8 @@ def test_every_edit_is_seen_by_the_next_run(tmp_path):
     here = _run(root, tmp_path / "cache-here", "here")  # compiled in the running process
     assert here["compiled_here"] == 2
     assert {**here, "compiled_here": 0} == before
+    ahead = _run(root, tmp_path / "cache-ahead", "ahead")  # compiled ahead, then waited for
+    assert ahead == before  # every bit, nothing compiled here, no compilation left waiting
 
     # a law: the seed's switching function with its sign flipped
     _edit(copy / "control" / "seed.py", "return m[DEFLECTION] * m[DEFLECTION_VELOCITY]",
@@ -93,3 +103,20 @@ def test_every_edit_is_seen_by_the_next_run(tmp_path):
     extended = _run(root, cache)
     assert "wheel_acceleration_rms" in extended["keys"]
     assert extended["wheel_summary"] == pytest.approx(extended["wheel_rms"], rel=1e-12)
+
+
+def test_compile_ahead_checks_its_arguments_and_starts_nothing_without_a_kernel():
+    from semiactive.engine import build
+    from semiactive.exceptions import ParameterError
+    from semiactive.simulate import compile_ahead
+
+    car = semiactive.parameter_set("goszczak2020")
+    damper, law = semiactive.dampers.TwoState(22.0, 2200.0), semiactive.control.SignSwitching()
+    road = semiactive.roads.Chirp()
+    with pytest.raises(TypeError, match="duraton"):  # a misspelt option, as simulate's
+        compile_ahead(car, damper, law, road, duraton=1.0)
+    with pytest.raises(ParameterError, match="no_such_signal"):  # checked as simulate does
+        compile_ahead(car, damper, law, road, signals=["no_such_signal"])
+    waiting = dict(build._AHEAD)
+    compile_ahead(car, damper, law, road, method="reference")  # no kernel to compile
+    assert build._AHEAD == waiting

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 import warnings
 
 import numpy as np
@@ -106,6 +107,38 @@ def simulate(car: QuarterCar, damper: Damper, controller: Controller, road: Road
                   summary=dict(zip(plan.metrics, table.T)),
                   coords={name: plan.batch.values[name] for name in plan.batch.swept},
                   batch_shape=plan.batch.shape, provenance=provenance, diagnostics=diagnostics)
+
+
+AHEAD_STEPS = 8
+"""Steps of the short run whose plan ``compile_ahead`` builds: a kernel's machine code depends
+on the types of its arguments only, not on the run's length [-]."""
+
+
+def compile_ahead(car, damper, controller, road, **options) -> None:
+    """Start compiling, in a worker process, the kernel ``simulate(car, damper, controller,
+    road, **options)`` runs, and return at once: a study that knows its runs before it makes
+    them has their kernels compiled in parallel, one per core, while it computes, and
+    ``simulate`` waits for a compilation still under way. Nothing is run; a kernel already
+    compiled or cached, the reference method and a damper with chambers start nothing. The
+    arguments are checked as ``simulate`` checks them, on the plan of a run of
+    ``AHEAD_STEPS`` steps (its road samples included)."""
+    from .cars import FullCar, HalfCar
+    from .engine import build
+
+    bound = inspect.signature(simulate).bind(car, damper, controller, road, **options)
+    bound.apply_defaults()
+    options = {name: bound.arguments[name] for name in bound.arguments
+               if name not in ("car", "damper", "controller", "road", "method", "strict")}
+    if bound.arguments["method"] == "reference" or (
+            isinstance(damper, Hydraulic) and damper.chambers is not None):
+        return
+    options.update(duration=AHEAD_STEPS * options["dt"], warm_up=0.0)
+    if isinstance(car, (HalfCar, FullCar)):
+        vehicles.prepare(vehicles.plan(car, damper, controller, road, **options),
+                         load=build.compile_ahead)
+    else:
+        fast.prepare(batching.plan(car, damper, controller, road, **options),
+                     load=build.compile_ahead)
 
 
 def _simulate_car(car, damper, controller, road, *, method, strict, **options) -> CarResult:

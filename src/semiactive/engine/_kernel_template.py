@@ -365,7 +365,9 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                                  _sensed_control(WS, l, table, sensing, estimators[l], case[l],
                                                  k, first))
         if delay_steps > 0 and not first:  # the demand acting now: HELD delay_steps steps ago
-            WS[R_DEMAND, :] = ring[(k + 1) % (delay_steps + 1)]
+            slot = (k + 1) % (delay_steps + 1)
+            for l in range(BLOCK):  # lane loops, not slices: a slice assignment's shape
+                WS[R_DEMAND, l] = ring[slot, l]  # check cost about 1.4 s of compilation each
         delayed = delay_steps > 0 and not first
         if n_keep > 0:
             for l in range(BLOCK):
@@ -425,11 +427,10 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                 WS[R_VY, l] = vy + dt * (b1 + 2 * b2 + 2 * b3 + b4) / 6.0
                 WS[R_ACTUATOR, l] = WS[R_K_ACTUATOR + 2, l]
         if delay_steps > 0:  # this step's demand enters the delay line (every slot at first)
-            if first:
-                for s in range(delay_steps + 1):
-                    ring[s, :] = WS[R_HELD]
-            else:
-                ring[k % (delay_steps + 1), :] = WS[R_HELD]
+            slot = k % (delay_steps + 1)
+            for s in range(0 if first else slot, delay_steps + 1 if first else slot + 1):
+                for l in range(BLOCK):
+                    ring[s, l] = WS[R_HELD, l]
     for l in range(BLOCK):
         i = case[l]
         if not writes[l]:

@@ -243,13 +243,12 @@ def run_block(b, inverse_body, kinematics, seat_row, car, law_parameters, contro
         pass
         # </step>
         if delay_steps > 0:  # this step's demands enter the delay line (every slot at first)
+            slot = k % (delay_steps + 1)
             for corner in range(NC):
                 cr = B_END + corner * STRIDE
-                if first:
-                    for s in range(delay_steps + 1):
-                        ring[s, corner, :] = WS[cr + C_HELD]
-                else:
-                    ring[k % (delay_steps + 1), corner, :] = WS[cr + C_HELD]
+                for s in range(0 if first else slot, delay_steps + 1 if first else slot + 1):
+                    for l in range(BLOCK):  # lane loops, not slices (as the quarter car's)
+                        ring[s, corner, l] = WS[cr + C_HELD, l]
     for l in range(BLOCK):
         i = case[l]
         if not writes[l]:

@@ -21,10 +21,10 @@ import sys
 import tempfile
 import uuid
 
-import loky
+import filelock
 import numba
 
-from .. import _compiled
+from .. import _compiled, _workers
 from . import vehicle_code
 from ..dampers import Damper
 from ..signals import SIGNAL_INDEX, SIGNALS, metric
@@ -287,37 +287,89 @@ def _import_generated(module_name, path, cache_directory):
 COMPILE_IN_WORKER = True
 """False: compile every kernel in the process that runs it (for debugging numba's compilation,
 and for the test that both ways give the same bits)."""
+_AHEAD = {}
+"""(module name, signature) -> the future of a compilation ``compile_ahead`` started."""
 
 
 def compiled(kernel, arguments):
     """``kernel`` (a generated module's ``run_batch``) with its machine code for the types of
     ``arguments`` loaded. A kernel not in the cache yet is compiled into the cache by a worker
-    process (loky's reusable pool, started once) and then loaded from there: machine code
-    compiled in the process that runs it runs 2-2.5x slower than the same kernel loaded from
-    the cache (measured; the cause is not found, see docs/engine.md), so a first run, a cold
-    ``make paper`` or a long sweep after an upgrade would pay that on every step. A kernel
-    whose law or damper a fresh process cannot import by name (``IMPORTABLE`` false), or
-    that the worker fails to compile, compiles here (its error, if any, raised here)."""
-    signature = tuple(numba.typeof(argument) for argument in arguments)
+    process (``semiactive._workers``) and then loaded from there. A compilation ``compile_ahead`` started is waited
+    for. A kernel whose law or damper a fresh process cannot import by name (``IMPORTABLE``
+    false), or that the worker fails to compile, compiles here (its error, if any, raised
+    here). One process at a time compiles a kernel (a file lock beside it): another process
+    that needs it meanwhile (a test worker, a sweep's) waits and loads it from the cache."""
+    signature = _signature(arguments)
     if signature in kernel.overloads:
         return kernel
-    module = sys.modules[kernel.py_func.__module__]
-    path = pathlib.Path(module.__file__)
-    index = f"{path.stem}.{kernel.py_func.__name__}-*.nbi"  # numba's index of its cache files
-    if (COMPILE_IN_WORKER and module.IMPORTABLE
-            and not any(_compiled.CACHE_DIR.glob(f"*/{index}"))):
+    future = _AHEAD.pop((kernel.py_func.__module__, signature), None)
+    if future is None and _worker_compiles(kernel):
+        future = _submit(kernel, signature)
+    if future is not None:
         try:
-            pool = loky.get_reusable_executor(max_workers=1)
-            pool.submit(_compile_in_worker, module.__name__, str(path),
-                        str(_compiled.CACHE_DIR), signature).result()
+            future.result()
         except Exception:  # compiled below, where its error is raised
             pass
-    kernel.compile(signature)
+    with _lock(_module(kernel).__file__):
+        kernel.compile(signature)
     return kernel
+
+
+def compile_ahead(kernel, arguments):
+    """Start compiling ``kernel`` for the types of ``arguments`` in a worker process and return
+    at once, unless it is loaded, cached, under way or compiled only here; ``compiled`` then
+    waits for it. A study that knows its kernels before it runs them has them compiled in
+    parallel, one per core, while it computes."""
+    signature = _signature(arguments)
+    key = (kernel.py_func.__module__, signature)
+    if (signature not in kernel.overloads and key not in _AHEAD
+            and _worker_compiles(kernel)):
+        future = _submit(kernel, signature)
+        if future is not None:
+            _AHEAD[key] = future
+    return kernel
+
+
+def _signature(arguments):
+    """The numba signature of a kernel for its ``arguments``."""
+    return tuple(numba.typeof(argument) for argument in arguments)
+
+
+def _module(kernel):
+    """The generated module of ``kernel``."""
+    return sys.modules[kernel.py_func.__module__]
+
+
+def _worker_compiles(kernel) -> bool:
+    """Whether a worker process is to compile ``kernel``: allowed, importable by name there,
+    and not in the cache (numba's index of its cache files)."""
+    module = _module(kernel)
+    index = f"{pathlib.Path(module.__file__).stem}.run_batch-*.nbi"
+    return (COMPILE_IN_WORKER and module.IMPORTABLE
+            and not any(_compiled.CACHE_DIR.glob(f"*/{index}")))
+
+
+def _submit(kernel, signature):
+    """The future of ``kernel``'s compilation for ``signature`` in the worker pool, or None
+    where no pool starts (a daemonic process, such as some cluster workers, may not start
+    processes): the kernel then compiles in the running process."""
+    module = _module(kernel)
+    try:
+        return _workers.pool().submit(_compile_in_worker, module.__name__, module.__file__,
+                                      str(_compiled.CACHE_DIR), signature)
+    except Exception:
+        return None
+
+
+def _lock(module_path):
+    """The inter-process lock of the generated kernel module at ``module_path``."""
+    return filelock.FileLock(f"{module_path}.lock")
 
 
 def _compile_in_worker(module_name, path, cache_directory, signature):
     """In a worker process: compile the generated module's ``run_batch`` at ``path`` for
-    ``signature`` into ``cache_directory``."""
-    _import_generated(module_name, pathlib.Path(path), cache_directory).run_batch.compile(
-        signature)
+    ``signature`` into ``cache_directory`` (or load it, when another process compiled it
+    while this one waited for the lock)."""
+    with _lock(path):
+        _import_generated(module_name, pathlib.Path(path), cache_directory).run_batch.compile(
+            signature)

@@ -66,7 +66,7 @@ def streamed_metrics(metrics):
     return summary_keys(True) if tuple(metrics) == summary_keys(False) else tuple(metrics)
 
 
-def prepare(plan: RunPlan, block: int = build.BLOCK):
+def prepare(plan: RunPlan, block: int = build.BLOCK, load=build.compiled):
     """(the compiled kernel, its arguments, (histories, summary, flags) outputs) of the batch:
     everything but the call itself; the summary has a column per ``streamed_metrics``."""
     n = plan.n_cases
@@ -86,7 +86,7 @@ def prepare(plan: RunPlan, block: int = build.BLOCK):
                  plan.initial_state, keep_indices(plan.keep), histories, summary, flags,
                  pad_sections(plan.sos), plan.static_load, plan.dt, plan.warm_steps,
                  *lane_cases(plan.table_of_case, block))
-    return build.compiled(kernel, arguments), arguments, outputs
+    return load(kernel, arguments), arguments, outputs
 
 
 def run(plan: RunPlan, block: int = build.BLOCK):

@@ -119,13 +119,25 @@ def _expm_taylor(matrix):
                 result[r, col] = buffer[r, col] / order + (1.0 if r == col else 0.0)
     for _ in range(squarings):
         _matmul_into(result, result, buffer)
-        result[:, :] = buffer
+        _copy_into(buffer, result)
     return result
 
 
-@numba.njit(parallel=True, cache=True)
+@numba.njit(cache=True)
+def _copy_into(source, out):
+    """out[:, :] = source, as loops: numba compiles a slice assignment's shape check for about
+    a second per use."""
+    for r in range(source.shape[0]):
+        for col in range(source.shape[1]):
+            out[r, col] = source[r, col]
+
+
+@numba.njit(cache=True)
 def _expm_batch(blocks):
+    """exp of each matrix of ``blocks`` (n, m, m), one after the other: a batch has few distinct
+    matrices (one per car and damping level), and a parallel loop cost seconds of compilation
+    for microseconds of work."""
     out = np.empty_like(blocks)
-    for i in numba.prange(blocks.shape[0]):
-        out[i] = _expm_taylor(blocks[i])
+    for i in range(blocks.shape[0]):
+        _copy_into(_expm_taylor(blocks[i]), out[i])
     return out

@@ -409,7 +409,7 @@ def _coords(car, corners, shape):
     return coords
 
 
-def prepare(plan: VehiclePlan, block: int = build.BLOCK):
+def prepare(plan: VehiclePlan, block: int = build.BLOCK, load=build.compiled):
     """(the compiled kernel, its arguments, (histories, body histories, summary, body summary,
     flags) outputs) of the batch."""
     car = plan.car
@@ -435,7 +435,7 @@ def prepare(plan: VehiclePlan, block: int = build.BLOCK):
                  *outputs,
                  pad_sections(plan.sos), pad_sections(plan.sos_rotation), plan.static_load,
                  plan.dt, plan.warm_steps, *lane_cases(group, block))
-    return build.compiled(kernel, arguments), arguments, outputs
+    return load(kernel, arguments), arguments, outputs
 
 
 def run(plan: VehiclePlan, block: int = build.BLOCK):

@@ -11,6 +11,7 @@ from .. import __version__
 from ..progress import Progress
 from ..studies import compare
 from ..studies import goszczak2020 as study
+from ..studies import hydraulic_seed
 from ..studies.hydraulic_seed import HydraulicSettings
 from ..studies.ride import RideSettings
 from ..vehicle import gamt
@@ -84,6 +85,11 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
     out = pathlib.Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
+    # every part's kernels, in the order the parts need them, compiled by worker processes
+    # (one per core) while the parts run: a cold run's compilation then overlaps itself
+    study.compile_ahead(settings)
+    hydraulic_seed.compile_ahead(settings)
+    compare.compile_ahead(comparison)
     with progress.stage("ideal dampers: chirp, step and sine"):
         cases, paths = _ideal_runs(settings, out)
         sensitivity = study.c_min_sensitivity(cases, settings)

@@ -35,6 +35,7 @@ from .. import control, dampers, iso8608, roads
 from .._validation import check_choice
 from ..exceptions import ParameterError
 from ..parameter_sets import load, parameter_sets
+from ..simulate import compile_ahead as start_compiling
 from ..simulate import simulate
 from ..vehicle import STANDARD_GRAVITY, QuarterCar, gamt
 from . import frequency as freq
@@ -480,6 +481,18 @@ class ComparisonTable(_LawTable):
     def grid_set_jerk(self, car: str) -> list[str]:
         """Laws whose peak jerk grows by more than ``JERK_GRID_LIMIT`` when the step halves."""
         return [k for k, v in self.jerk_grid_ratio[car].items() if v > JERK_GRID_LIMIT]
+
+
+def compile_ahead(settings: CompareSettings | None = None) -> None:
+    """Start compiling the kernels of ``run_study`` in worker processes
+    (``simulate.compile_ahead``): the law and damper of every row of every car (the gains and
+    the hysteresis runs use the same kernels)."""
+    settings = settings or CompareSettings()
+    for name in settings.cars:
+        setup = car_setup(name, settings)
+        for entry in law_entries(setup, settings.seed_range_row):
+            start_compiling(setup.car, entry.damper, entry.law, roads.Chirp(), dt=settings.dt,
+                            signals=[])
 
 
 def run_comparison(settings: CompareSettings | None = None) -> ComparisonTable:

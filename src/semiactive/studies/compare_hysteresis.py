@@ -32,14 +32,12 @@ Compute only; figures and HTML are in ``report.compare_figures`` and
 
 from __future__ import annotations
 
-import os
 import time
 from dataclasses import dataclass, replace
 
-import loky
 import numpy as np
 
-from .. import control, dampers, roads
+from .. import _workers, control, dampers, roads
 from .._validation import check_choice, check_number
 from ..exceptions import ParameterError
 from ..parameter_sets import load, parameter_sets
@@ -162,7 +160,7 @@ class HysteresisSettings:
     @property
     def processes(self) -> int:
         """The reference runs' processes: ``workers``, or the cores this process may use [-]."""
-        return self.workers or len(os.sched_getaffinity(0))
+        return self.workers or _workers.cores()
 
     @property
     def frequencies(self) -> np.ndarray:
@@ -526,14 +524,12 @@ def reference_branch_end(car, damper, law, branch: str, candidates: list,
 
 def run_jobs(jobs: list, processes: int) -> list:
     """The results of ``jobs`` (function, positional arguments), in order: in this process
-    when ``processes`` is 1 or there is one job, else in loky's reusable pool of that many
-    processes (started fresh, not forked from this one with numba's threads; no
-    ``if __name__ == "__main__"`` guard needed in the caller's script; kept for the next
-    study), in the order given: the longest jobs first."""
+    when ``processes`` is 1 or there is one job, else in the package's pool of that many
+    worker processes (``semiactive._workers``), in the order given: the longest jobs
+    first."""
     if processes == 1 or len(jobs) <= 1:
         return [function(*args) for function, args in jobs]
-    pool = loky.get_reusable_executor(max_workers=min(processes, len(jobs)))
-    futures = [pool.submit(function, *args) for function, args in jobs]
+    futures = [_workers.pool(processes).submit(function, *args) for function, args in jobs]
     return [future.result() for future in futures]
 
 

@@ -15,6 +15,7 @@ from .. import control, dampers, roads
 from .._validation import check_number
 from ..exceptions import ParameterError
 from ..parameter_sets import load
+from ..simulate import compile_ahead as start_compiling
 from ..simulate import simulate
 from .change import percent
 
@@ -58,6 +59,21 @@ class SeedSettings:
                 "the soft damping must be below the firm one")
 
 
+def _dampers(settings: SeedSettings):
+    """(passive, semi-active) dampers of the seed's cases."""
+    return (dampers.Linear(settings.c_max),
+            dampers.TwoState(c_min=settings.c_min, c_max=settings.c_max))
+
+
+def compile_ahead(settings: SeedSettings) -> None:
+    """Start compiling the kernels of ``run_cases`` in worker processes
+    (``simulate.compile_ahead``)."""
+    passive_damper, semi_damper = _dampers(settings)
+    for damper, law in ((passive_damper, control.Passive()),
+                        (semi_damper, control.SignSwitching())):
+        start_compiling(SEED.car, damper, law, roads.Chirp(), dt=settings.dt)
+
+
 def run_cases(settings: SeedSettings) -> dict:
     """Run the seed's cases: passive and semi-active on the variable sinusoid, passive on the
     step, passive on a steady sine (Fig. 5). Returns a dict of Results and the components."""
@@ -65,8 +81,7 @@ def run_cases(settings: SeedSettings) -> dict:
     car = parameter_set.car
     chirp = roads.Chirp()  # the seed's defaults: 0.1 m, 0.5 -> 2.5 Hz at 0.2 Hz/s
     step = roads.Step(height=settings.step_height, time=settings.step_time)
-    passive_damper = dampers.Linear(settings.c_max)
-    semi_damper = dampers.TwoState(c_min=settings.c_min, c_max=settings.c_max)
+    passive_damper, semi_damper = _dampers(settings)
     sine = roads.Sine(amplitude=chirp.amplitude, frequency=settings.sine_frequency)
     dt = settings.dt
     return {

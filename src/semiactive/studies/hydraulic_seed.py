@@ -24,6 +24,7 @@ import semiactive as sa
 from semiactive import hydraulics
 from semiactive._validation import check_choice, check_number
 from semiactive.exceptions import ParameterError
+from semiactive.simulate import compile_ahead as start_compiling
 
 from . import goszczak2020 as seed
 from .change import percent
@@ -206,6 +207,15 @@ def _inputs(settings: seed.SeedSettings):
     chirp = sa.roads.Chirp()  # the seed's 0.1 m, 0.5 -> 2.5 Hz at 0.2 Hz/s
     step = sa.roads.Step(height=settings.step_height, time=settings.step_time)
     return car, chirp, step
+
+
+def compile_ahead(settings: seed.SeedSettings) -> None:
+    """Start compiling the kernels of the hydraulic runs in worker processes (the seed's
+    hydraulic damper passive and switched; its linear and ideal references are the seed
+    study's kernels)."""
+    car, chirp, _ = _inputs(settings)
+    for law in (sa.control.Passive(), sa.control.SignSwitching()):
+        start_compiling(car, seed_damper(), law, chirp, dt=settings.dt)
 
 
 def _run(car, damper, controller, road, settings, dt=None, signals=None):

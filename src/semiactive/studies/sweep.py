@@ -134,6 +134,13 @@ class Scenario:
         return simulate(self.car, self.damper, self.controller, self.road,
                         summary=list(summary), **self.run_options())
 
+    def compile_ahead(self, summary) -> None:
+        """Start compiling the kernel ``simulate(summary)`` runs (``simulate.compile_ahead``)."""
+        from ..simulate import compile_ahead
+
+        compile_ahead(self.car, self.damper, self.controller, self.road,
+                      summary=list(summary), **self.run_options())
+
 
 # --- parameters ---------------------------------------------------------------------------------
 
@@ -438,11 +445,16 @@ def run_chunk(plan: SweepPlan, chunk: int, threads: int | None = None) -> dict:
             groups.setdefault(key, []).append(i)
     else:
         groups = {(): list(range(len(cases)))}
+    runs = []
     for key, rows in groups.items():
         rows = np.asarray(rows)
         given = {name: columns[name][rows] for name in columns if name not in grouped}
         given.update(dict(zip(grouped, key)))
-        case = vary(plan.scenario, given)
+        runs.append((rows, vary(plan.scenario, given)))
+    if len(runs) > 1:  # groups of other laws or dampers: their kernels compile side by side
+        for _, case in runs:
+            case.compile_ahead(plan.metrics)
+    for rows, case in runs:
         result = case.simulate(plan.metrics)
         for metric_key in plan.metrics:
             out[metric_key][rows] = np.broadcast_to(result.summary[metric_key], rows.shape)

@@ -1,0 +1,27 @@
+"""The package's one pool of worker processes, shared by every use: the compilation of kernels
+(``engine.build``) and the parallel reference runs of studies.
+
+loky's reusable executor: its processes start fresh (not forked from a process with numba's
+threads running), no ``if __name__ == "__main__"`` guard is needed in a user's script, and they
+stay for the next use. It is sized to the cores this process may use unless a caller asks for
+another size, so that the uses do not resize it between them (a resize restarts processes,
+which then import the package again).
+"""
+
+from __future__ import annotations
+
+import os
+
+import loky
+
+
+def cores() -> int:
+    """The cores this process may use [-]."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (
+        os.cpu_count() or 1)
+
+
+def pool(processes: int | None = None):
+    """The reusable pool of ``processes`` worker processes (None: ``cores()``), started on
+    first use."""
+    return loky.get_reusable_executor(max_workers=processes or cores())
