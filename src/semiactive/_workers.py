@@ -22,12 +22,15 @@ def cores() -> int:
         os.cpu_count() or 1)
 
 
+# A process that compiled several kernels holds their machine code and numba's compilation
+# state, and loky replaces it by a fresh one once it grew by 300 MB (seen in a cold
+# ``make paper``), as it should; its warning that this "usually indicates a memory leak" is
+# silenced, not the replacement.
+warnings.filterwarnings("ignore", message="A worker was restarted while some jobs",
+                        category=UserWarning)
+
+
 def pool(processes: int | None = None):
     """The reusable pool of ``processes`` worker processes (None: ``cores()``), started on
-    first use. A process that compiled several kernels holds their machine code and numba's
-    compilation state, and loky replaces it by a fresh one once it grew by 300 MB (seen in
-    a cold ``make paper``), as it should; its warning that this "usually indicates a memory
-    leak" is silenced, not the replacement."""
-    warnings.filterwarnings("ignore", message="A worker was restarted while some jobs",
-                            category=UserWarning)
+    first use."""
     return loky.get_reusable_executor(max_workers=processes or cores())

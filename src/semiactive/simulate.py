@@ -89,7 +89,7 @@ def simulate(car: QuarterCar, damper: Damper, controller: Controller, road: Road
                          warm_up=warm_up)
     if plan.diagnostics and strict:
         raise SimulationError("simulate (strict): " + "; ".join(plan.diagnostics))
-    chambered = isinstance(damper, Hydraulic) and damper.chambers is not None
+    chambered = _chambered(damper)
     if chambered or method == "reference":
         solver = compressible if chambered else reference
         histories, table, diagnostics = _run_per_case(solver, plan)
@@ -129,8 +129,7 @@ def compile_ahead(car, damper, controller, road, **options) -> None:
     bound.apply_defaults()
     options = {name: bound.arguments[name] for name in bound.arguments
                if name not in ("car", "damper", "controller", "road", "method", "strict")}
-    if bound.arguments["method"] == "reference" or (
-            isinstance(damper, Hydraulic) and damper.chambers is not None):
+    if bound.arguments["method"] == "reference" or _chambered(damper):
         return
     options.update(duration=AHEAD_STEPS * options["dt"], warm_up=0.0)
     if isinstance(car, (HalfCar, FullCar)):
@@ -139,6 +138,12 @@ def compile_ahead(car, damper, controller, road, **options) -> None:
     else:
         fast.prepare(batching.plan(car, damper, controller, road, **options),
                      load=build.compile_ahead)
+
+
+def _chambered(damper) -> bool:
+    """Whether ``damper`` has compressible chambers: it runs on their stiff solver, not on a
+    compiled kernel."""
+    return isinstance(damper, Hydraulic) and damper.chambers is not None
 
 
 def _simulate_car(car, damper, controller, road, *, method, strict, **options) -> CarResult:

@@ -294,11 +294,12 @@ _AHEAD = {}
 def compiled(kernel, arguments):
     """``kernel`` (a generated module's ``run_batch``) with its machine code for the types of
     ``arguments`` loaded. A kernel not in the cache yet is compiled into the cache by a worker
-    process (``semiactive._workers``) and then loaded from there. A compilation ``compile_ahead`` started is waited
-    for. A kernel whose law or damper a fresh process cannot import by name (``IMPORTABLE``
-    false), or that the worker fails to compile, compiles here (its error, if any, raised
-    here). One process at a time compiles a kernel (a file lock beside it): another process
-    that needs it meanwhile (a test worker, a sweep's) waits and loads it from the cache."""
+    process (``semiactive._workers``) and then loaded from there; a compilation that
+    ``compile_ahead`` started is waited for. A kernel whose law or damper a fresh process
+    cannot import by name (``IMPORTABLE`` false), or that the worker fails to compile,
+    compiles here (its error, if any, raised here). One process at a time compiles a kernel
+    (a file lock beside it): another process that needs it meanwhile (a test worker, a
+    sweep's) waits and loads it from the cache."""
     signature = _signature(arguments)
     if signature in kernel.overloads:
         return kernel
