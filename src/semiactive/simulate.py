@@ -93,7 +93,8 @@ def simulate(car: QuarterCar, damper: Damper, controller: Controller, road: Road
     if chambered or method == "reference":
         solver = compressible if chambered else reference
         histories, table, diagnostics = _run_per_case(solver, plan)
-        integrator_name = compressible.SOLVER_NAME if chambered else reference.SOLVER_NAME
+        integrator_name = (compressible.SOLVER_NAME if chambered
+                           else reference.solver_name(plan))
     else:
         histories, table, flags = fast.run(plan)
         diagnostics = fast.out_of_range_messages(flags, plan)

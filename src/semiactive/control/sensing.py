@@ -194,7 +194,7 @@ def exact_measure(x, vx, y, vy, z, body_acceleration, wheel_acceleration, soft_l
                         preview_road_velocity, preview_available)
 
 
-@numba.njit
+@numba.njit(cache=True)
 def measure(estimator, sensing, x, vx, y, vy, z, body_acceleration, wheel_acceleration, m1, m2,
             k2, soft_level, firm_level, case, sample):
     """The measurement tuple at one control sample; advances the estimator.

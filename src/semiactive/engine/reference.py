@@ -1,5 +1,8 @@
 """Reference solver: scipy ``solve_ivp`` (DOP853, tight tolerances) with event location.
 
+A case linear between switches on a sine road (a damper with ``exact_levels``) is solved in
+closed form instead (``piecewise``): the same stops and events, each segment exact.
+
 On-off laws whose switching surface can be located switch exactly where their switching
 function crosses zero (continuous-time control); every other law is sampled on the time grid
 as the compiled engine samples it (``segments``). The actuator state is a fifth state (its
@@ -16,12 +19,25 @@ import numpy as np
 
 from .. import metrics
 from ..signals import evaluate
+from scipy.integrate import solve_ivp
+
+from . import piecewise
 from .batch import RunPlan
 from .segments import ACTUATOR, CaseControl, evaluate_segments, integrate
 
 SOLVER_NAME = "DOP853+events"
+CLOSED_FORM_NAME = "closed form (linear between switches, sine road)+events"
+MIXED_NAME = "closed form where it applies, else DOP853 (+events)"
 RTOL = 1e-10
 ATOL = 1e-12
+
+
+def solver_name(plan: RunPlan) -> str:
+    """How the reference solves ``plan``: CLOSED_FORM_NAME when every case has a closed form
+    (``piecewise.segment_solver``), SOLVER_NAME (DOP853) when none has, else MIXED_NAME."""
+    closed = {piecewise.segment_solver(plan, i) is not None for i in range(plan.n_cases)}
+    return {frozenset({True}): CLOSED_FORM_NAME,
+            frozenset({False}): SOLVER_NAME}.get(frozenset(closed), MIXED_NAME)
 
 
 def force_law(damper_class):
@@ -47,7 +63,8 @@ def simulate_case(plan: RunPlan, case: int):
         return [vx, suspension / m1, vy, (k2 * (z - y) + c2 * (vz - vy) - suspension) / m2, lag]
 
     state = np.concatenate([plan.initial_state[case], [0.0]])
-    segments = integrate(plan, road, control, rhs, state, method="DOP853", rtol=RTOL, atol=ATOL)
+    segments = integrate(plan, road, control, rhs, state, method="DOP853", rtol=RTOL, atol=ATOL,
+                         solver=piecewise.segment_solver(plan, case) or solve_ivp)
     states, demand = evaluate_segments(segments, plan.time, 5)
     actuator = states[ACTUATOR]
     velocity = states[1] - states[3]

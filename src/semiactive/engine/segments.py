@@ -117,10 +117,13 @@ def stops(plan: RunPlan, road, control: CaseControl):
 
 
 def integrate(plan: RunPlan, road, control: CaseControl, rhs, state, *, method, rtol, atol,
-              jac=None, extra_events=(), on_extra_event=None, on_segment=None):
+              jac=None, extra_events=(), on_extra_event=None, on_segment=None,
+              solver=solve_ivp):
     """Integrate one case from stop to stop; returns the (t0, dense solution, demand) segments.
 
     rhs(t, s, demand) : the state derivative; state : the initial state, actuator at index 4
+    solver : called as ``solve_ivp`` from stop to stop (``piecewise.SineSegments`` where a
+        segment has a closed form)
     extra_events : further terminal events (solve_ivp convention); on_extra_event(sol, t) is
         called when one fires (it raises to end the run); on_segment(sol) after every solve
     """
@@ -149,7 +152,7 @@ def integrate(plan: RunPlan, road, control: CaseControl, rhs, state, *, method, 
             if control.event_located:
                 events.append(control.switching_event(demand, road))
             options = {} if jac is None else {"jac": jac}
-            sol = solve_ivp(rhs, (t0, stop), state, method=method, rtol=rtol, atol=atol,
+            sol = solver(rhs, (t0, stop), state, method=method, rtol=rtol, atol=atol,
                             dense_output=True, events=events or None, args=(demand,),
                             **options)
             if not sol.success:

@@ -1,0 +1,192 @@
+"""Closed-form segments of the reference solver: a car linear between switches on a sine road.
+
+A damper with ``exact_levels`` (force -c v, c at one of its levels, no lag) makes the quarter
+car linear and time-invariant between two changes of its demand:
+
+    s' = A(c) s + B u(t),  s = [x, x', y, y'],  u = [z, z'].
+
+On a ``Sine`` road z = a sin(w t + phi) each segment then has an exact solution,
+
+    s(t) = p(t) + V exp(L (t - t0)) V^-1 (s(t0) - p(t0)),
+
+p(t) = Re(P e^{i w t}) the steady response, P = (i w I - A)^-1 B a e^{i phi} [-i, w], and
+A = V diag(L) V^-1. The reference solver (``reference``) runs its usual stops and event
+location (``segments.integrate``) with these segments in place of DOP853's: each state exact
+to rounding, each switching event located by Brent's method (as ``solve_ivp`` does) on the
+closed form between checks of the event functions spaced ``CHECKS_PER_PERIOD`` times per
+period of the fastest motion (the road's, or the car's fastest mode |L| / 2 pi), not only at
+a solver's steps. A car whose modal matrix V is ill-conditioned (a repeated mode) keeps
+DOP853.
+"""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ..roads import Sine
+
+CHECKS_PER_PERIOD = 32
+"""Checks of the event functions per period of the fastest motion of a segment [-]."""
+MAX_CONDITION = 1e8
+"""Largest condition number of the modal matrix V for which the closed form is used [-]."""
+ROOT_TOLERANCE = 4 * np.finfo(float).eps
+"""Absolute [s] and relative [-] tolerance of the event roots (as ``solve_ivp``'s)."""
+
+
+def system_matrix(car_values, coefficient):
+    """A (4, 4) of s' = A s + B u for the state [x, x', y, y'] [1/s, 1/s^2].
+
+    car_values : (m1, m2, k1, k2, c2) [kg, kg, N/m, N/m, N s/m]; coefficient : damper c [N s/m]
+    """
+    m1, m2, k1, k2, c2 = car_values
+    c = coefficient
+    return np.array([[0.0, 1.0, 0.0, 0.0],
+                     [-k1 / m1, -c / m1, k1 / m1, c / m1],
+                     [0.0, 0.0, 0.0, 1.0],
+                     [k1 / m2, c / m2, -(k1 + k2) / m2, -(c + c2) / m2]])
+
+
+def input_matrix(car_values):
+    """B (4, 2) of s' = A s + B u, u = [z, z'] [1/s^2, 1/s]."""
+    m2, k2, c2 = car_values[1], car_values[3], car_values[4]
+    return np.array([[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [k2 / m2, c2 / m2]])
+
+
+class Mode:
+    """The car at one damper coefficient on one sine road: the closed form of its segments.
+
+    car_values : (m1, m2, k1, k2, c2) [kg, kg, N/m, N/m, N s/m]; coefficient [N s/m];
+    road : Sine
+    """
+
+    def __init__(self, car_values, coefficient, road: Sine):
+        a = system_matrix(car_values, coefficient)
+        self.eigenvalues, self.vectors = np.linalg.eig(a)
+        self.condition = float(np.linalg.cond(self.vectors))
+        self.inverse = np.linalg.inv(self.vectors)
+        self.omega = 2.0 * np.pi * road.frequency
+        forcing = road.amplitude * np.exp(1j * road.phase) * np.array([-1j, self.omega])
+        self.steady = np.linalg.solve(1j * self.omega * np.eye(4) - a,
+                                      input_matrix(car_values) @ forcing)
+        fastest = max(self.omega, float(np.max(np.abs(self.eigenvalues))))
+        self.check_step = 2.0 * np.pi / (fastest * CHECKS_PER_PERIOD)
+
+    def steady_state(self, time):
+        """p(t) (4, n): the steady response to the road at ``time`` (n,) [s] [m, m/s]."""
+        return np.real(self.steady[:, None] * np.exp(1j * self.omega * time)[None, :])
+
+    def modal(self, t0, state):
+        """Modal coordinates V^-1 (s(t0) - p(t0)) of the segment starting at ``t0`` [s] in
+        ``state`` (4,) [m, m/s, m, m/s]."""
+        return self.inverse @ (state - self.steady_state(np.array([t0]))[:, 0])
+
+    def states(self, t0, modal, time):
+        """s(t) (4, n) at ``time`` (n,) [s] of the segment from ``t0`` [s] [m, m/s, m, m/s]."""
+        decay = np.exp(np.outer(self.eigenvalues, time - t0))
+        return np.real(self.vectors @ (modal[:, None] * decay)) + self.steady_state(time)
+
+    def state(self, t0, modal, time: float):
+        """s(t) (4,) at one ``time`` [s] of the segment from ``t0`` [s] [m, m/s, m, m/s]."""
+        free = self.vectors @ (modal * np.exp(self.eigenvalues * (time - t0)))
+        return np.real(free + self.steady * np.exp(1j * self.omega * time))
+
+
+class SineSegments:
+    """The segment solver of one case: called as ``solve_ivp`` is by ``segments.integrate``
+    (the state's fifth entry, the actuator, is the damper coefficient and stays constant)."""
+
+    def __init__(self, car_values, road: Sine, modes: dict):
+        self.car_values, self.road, self.modes = car_values, road, modes
+
+    def mode(self, coefficient) -> Mode:
+        """The closed form at damper coefficient ``coefficient`` [N s/m]."""
+        if coefficient not in self.modes:
+            self.modes[coefficient] = Mode(self.car_values, coefficient, self.road)
+        return self.modes[coefficient]
+
+    def __call__(self, rhs, span, state, events=None, **_):
+        """Solve from span[0] to span[1] [s] from ``state`` (5,), stopping at the first
+        terminal event that fires (``solve_ivp``'s conventions: direction > 0 fires where an
+        event function goes from negative to positive); the result has solve_ivp's fields."""
+        t0, t1 = float(span[0]), float(span[1])
+        state = np.asarray(state, float)
+        actuator = state[4]
+        mode = self.mode(float(actuator))
+        modal = mode.modal(t0, state[:4])
+
+        def dense(time):
+            time = np.atleast_1d(np.asarray(time, float))
+            return np.vstack([mode.states(t0, modal, time), np.full(time.size, actuator)])
+
+        def at(time):
+            return np.append(mode.state(t0, modal, time), actuator)
+
+        events = list(events or [])
+        end, fired = t1, [np.empty(0) for _ in events]
+        if events:
+            end, fired = _first_event(events, dense, at, t0, t1, mode.check_step, state)
+        end_state = at(end)
+        return SimpleNamespace(success=True, status=int(end < t1), t=np.array([t0, end]),
+                               y=np.column_stack([state, end_state]), sol=dense,
+                               t_events=fired, message="")
+
+
+def _first_event(events, dense, at, t0, t1, step, state):
+    """(time [s], per-event arrays of the time it fired) of the earliest terminal event in
+    (t0, t1], checking the event functions every ``step`` [s] and locating a crossing by
+    Brent's method on the closed form (``dense``: states (5, n) at n times, ``at``: the state
+    (5,) at one); (t1, empty arrays) when none fires."""
+    previous = [event(t0, state) for event in events]
+    a = t0
+    while a < t1:
+        times = np.minimum(a + step * np.arange(1, 65), t1)
+        times = times[: int(np.searchsorted(times, t1)) + 1]
+        states = dense(times)
+        for k, b in enumerate(times):
+            values = [event(b, states[:, k]) for event in events]
+            roots = [_root(event, at, a, b) if _fires(event, before, after) else None
+                     for event, before, after in zip(events, previous, values)]
+            found = [root for root in roots if root is not None]
+            if found:
+                first = min(found)
+                return first, [np.array([first]) if root == first else np.empty(0)
+                               for root in roots]
+            a, previous = float(b), values
+    return t1, [np.empty(0) for _ in events]
+
+
+def _fires(event, before, after) -> bool:
+    """True when the event function's change from ``before`` to ``after`` crosses zero in the
+    event's direction (solve_ivp's rule; a function that stays at 0 does not fire)."""
+    direction = getattr(event, "direction", 0.0)
+    up, down = before <= 0.0 <= after, before >= 0.0 >= after
+    crosses = up if direction > 0 else down if direction < 0 else up or down
+    return bool(crosses) and before != after
+
+
+def _root(event, at, a, b):
+    """The time in [a, b] [s] where ``event`` crosses zero on the closed form ``at``."""
+    return brentq(lambda t: event(t, at(t)), a, b, xtol=ROOT_TOLERANCE,
+                  rtol=ROOT_TOLERANCE)
+
+
+def segment_solver(plan, case: int):
+    """The closed-form segment solver of ``case`` of ``plan``, or None where it does not apply
+    (not a Sine road, a damper without ``exact_levels``, an active damper, a car with a
+    repeated mode): the reference solver then uses DOP853."""
+    _, damper, _, road = plan.case_components(case)
+    if type(road) is not Sine or type(damper).active or not damper.exact_levels:
+        return None
+    car_values = plan.car_values[case]
+    target = type(damper).target_law
+    q = plan.damper_parameters[case]
+    modes = {}
+    for demand in (0.0, 1.0):
+        coefficient = float(target(demand, q))
+        modes[coefficient] = Mode(car_values, coefficient, road)
+    if max(mode.condition for mode in modes.values()) > MAX_CONDITION:
+        return None
+    return SineSegments(car_values, road, modes)
