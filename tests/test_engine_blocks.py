@@ -129,3 +129,24 @@ def test_a_run_without_comfort_weighting_reuses_the_default_kernel_and_its_value
     assert list(plain.summary) == list(signals.summary_keys(False))
     for key in plain.summary:
         np.testing.assert_array_equal(plain.summary[key], weighted.summary[key])
+
+
+def test_a_road_sampling_is_kept_read_only_and_shared_by_equal_roads():
+    fast._KEPT_SAMPLINGS.clear()
+    runs = [sa.simulate(CAR, sa.dampers.Linear(1500.0), sa.control.Passive(),
+                        sa.roads.Sine(0.01, 2.0), duration=1.0, dt=1e-3,
+                        signals=["body_acceleration"]) for _ in range(2)]
+    assert len(fast._KEPT_SAMPLINGS) == 1  # two equal roads (not the same object): one kept
+    np.testing.assert_array_equal(runs[0]["body_acceleration"], runs[1]["body_acceleration"])
+    time = runs[0].time
+    z, v = fast.road_samples(sa.roads.Sine(0.01, 2.0), time)
+    assert not z.flags.writeable and not v.flags.writeable
+    np.testing.assert_array_equal(z, sa.roads.Sine(0.01, 2.0).displacement(time))
+    np.testing.assert_array_equal(v, sa.roads.Sine(0.01, 2.0).velocity(time))
+
+    measured = sa.roads.Measured(np.linspace(0.0, 20.0, 41), 0.01 * np.sin(np.arange(41.0)),
+                                 10.0)  # array fields: evaluated each time, never kept
+    z, _ = fast.road_samples(measured, time)
+    assert z.flags.writeable and len(fast._KEPT_SAMPLINGS) == 1
+    z[:] = 0.0  # the caller's own array: the road is not changed
+    assert np.any(measured.displacement(time) != 0.0)

@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import dataclasses
+import numbers
+from collections import OrderedDict
+
 import numba
 import numpy as np
 
@@ -37,11 +41,50 @@ def _targets(target_law, rows):
     return out
 
 
+ROAD_SAMPLINGS_KEPT = 16
+"""Road samplings ``road_samples`` keeps (the most recently used): a study running every law
+over the same roads evaluates each road once [-]."""
+LARGEST_KEPT_SAMPLING = 2 ** 18
+"""Samples of the longest sampling kept (2 MB per array; longer ones are evaluated each
+time) [-]."""
+_KEPT_SAMPLINGS: OrderedDict = OrderedDict()
+
+
+def road_samples(road, time):
+    """(displacement [m], velocity [m/s]) of the scalar ``road`` at ``time`` [s], the grid
+    ``np.arange(n) dt`` of every run (``batch.time_grid``); kept read-only for the last
+    ROAD_SAMPLINGS_KEPT (road, grid) pairs, roads of one class with equal fields sharing one,
+    except a road with a field that is not a number or a string (a measured profile's arrays)
+    or a grid longer than LARGEST_KEPT_SAMPLING."""
+    key = _sampling_key(road, time)
+    if key is None:
+        return road.displacement(time), road.velocity(time)
+    if key not in _KEPT_SAMPLINGS:
+        samples = (np.array(road.displacement(time), dtype=float),
+                   np.array(road.velocity(time), dtype=float))  # copies, never the road's own
+        for array in samples:
+            array.flags.writeable = False
+        _KEPT_SAMPLINGS[key] = samples
+        if len(_KEPT_SAMPLINGS) > ROAD_SAMPLINGS_KEPT:
+            _KEPT_SAMPLINGS.popitem(last=False)
+    _KEPT_SAMPLINGS.move_to_end(key)
+    return _KEPT_SAMPLINGS[key]
+
+
+def _sampling_key(road, time):
+    """(class, field values, samples, step) of a road whose fields are all numbers or strings
+    on a grid of at most LARGEST_KEPT_SAMPLING samples, else None."""
+    values = tuple(getattr(road, field.name) for field in dataclasses.fields(road))
+    simple = all(isinstance(v, (numbers.Number, str)) and np.ndim(v) == 0 for v in values)
+    if not simple or not 1 < time.size <= LARGEST_KEPT_SAMPLING:
+        return None
+    return type(road), values, time.size, float(time[1])
+
+
 def road_table(plan: RunPlan):
     """Samples of the distinct roads of the batch on the time grid, and each case's road."""
     variants, road_of_case = plan.batch.distinct({"road": plan.road})
-    z = np.array([road.displacement(plan.time) for (road,) in variants])
-    vz = np.array([road.velocity(plan.time) for (road,) in variants])
+    z, vz = zip(*(road_samples(road, plan.time) for (road,) in variants))
     return np.ascontiguousarray(z), np.ascontiguousarray(vz), road_of_case
 
 

@@ -74,7 +74,7 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
     hydraulic : HydraulicSettings - the hydraulic part (valve switching time, ...)
     ride : RideSettings - the ride part (ISO road, speeds, GAMT sweep, measured profile)
     comparison : CompareSettings - Part 4, every law compared; None: the defaults of
-        `semiactive compare` (about a minute, most of it the reference-solver checks)
+        `semiactive compare` (about 20 s warm)
     progress : Progress - announces the four stages; None: silent
     title : str - the report's title (a scenario file's ``title``) [-]
     scenario : (str, str) or None - (file name, text) of the scenario file the study was run

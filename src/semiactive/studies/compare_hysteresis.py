@@ -18,9 +18,10 @@ both exist. This module settles it:
   whether a small offset grows or dies over ``reference_periods``, the offset one by whether
   it persists; searched on the sweep grid from where the compiled engine lost the solution.
 
-The reference runs (seconds each, the study's largest cost) are independent of each other but
-for the steps of one search, so they run in ``workers`` processes: each probe's continuation
-is one job and each search another; every run gives the same result in any process.
+The reference runs (closed-form segments, ``engine.piecewise``: about 0.3-0.5 s each) are
+independent of each other but for the steps of one search, so they run in ``workers``
+processes: each probe's continuation is one job and each search another; every run gives the
+same result in any process.
 
 A solution is "symmetric" when its mean suspension deflection is ~0, "offset" when the
 suspension settles compressed (or, its mirror, extended) on average: the law then switches
@@ -87,7 +88,7 @@ class HysteresisSettings:
     random_starts : int - random starts per probe frequency [-]
     probe_periods : int - periods of each perturbed start [-]
     seed : int - seed of the random starts [-]
-    reference : bool - run the reference-solver checks (slow: seconds per run) [-]
+    reference : bool - run the reference-solver checks (about 0.3-0.5 s per run) [-]
     reference_periods : int - periods of each reference run [-]
     perturbation : float - offset of the body displacement, as a share of the amplitude, added
         to a symmetric solution before its reference stability test [-]
@@ -197,7 +198,7 @@ class PeriodicSolution:
     half_period_state : ndarray (4,) - the state half a period before the end [m, m/s, m, m/s]
     deflection : ndarray (M,) - suspension deflection over the last period [m]
     period_means : ndarray (P,) - mean suspension deflection of every period of the run [m]
-    method : str - "fast" (compiled engine) or "reference" (event-located solve_ivp) [-]
+    method : str - "fast" (compiled engine) or "reference" (event-located reference solver) [-]
     """
 
     frequency: float
