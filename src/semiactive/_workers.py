@@ -1,5 +1,6 @@
 """The package's one pool of worker processes, shared by every use: the compilation of kernels
-(``engine.build``) and the parallel reference runs of studies.
+(``engine.build``), the parallel reference runs of studies and the rendering of a report's
+figures (``plotting.rendering_in_workers``).
 
 loky's reusable executor: its processes start fresh (not forked from a process with numba's
 threads running), no ``if __name__ == "__main__"`` guard is needed in a user's script, and they
@@ -34,3 +35,13 @@ def pool(processes: int | None = None):
     """The reusable pool of ``processes`` worker processes (None: ``cores()``), started on
     first use."""
     return loky.get_reusable_executor(max_workers=processes or cores())
+
+
+def submit(function, *args):
+    """The future of ``function(*args)`` in the pool, or None where no pool starts (a daemonic
+    process, such as some cluster workers, may not start processes): the caller then runs it
+    itself."""
+    try:
+        return pool().submit(function, *args)
+    except Exception:
+        return None

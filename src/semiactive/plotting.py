@@ -9,7 +9,15 @@ damper is drawn in ``PASSIVE`` grey with ``passive_label``, the seed's law in ``
 
 from __future__ import annotations
 
+import contextlib
+import pickle
+
+from . import _workers
 from .signals import SIGNALS
+
+_PENDING: list | None = None
+"""Futures of the figures being written by worker processes inside ``rendering_in_workers``;
+None outside it."""
 
 PASSIVE = {"color": "0.35", "lw": 1.0}
 """Line style of the passive damper in every figure."""
@@ -38,10 +46,57 @@ def plot_signals(result, names, case=0, ax=None):
 
 
 def save_figure(fig, path):
-    """Lay out, save (PNG, 110 dpi) and close ``fig``; returns ``path``."""
+    """Lay out, save (PNG, 110 dpi) and close ``fig``; returns ``path``. Inside
+    ``rendering_in_workers`` a worker process lays it out and writes it (the same bytes), and
+    the file exists once that block has ended."""
+    import matplotlib.pyplot as plt
+
+    if _PENDING is not None:
+        data = _pickled(fig)
+        future = None if data is None else _workers.submit(_render, data, str(path))
+        if future is not None:
+            plt.close(fig)
+            _PENDING.append(future)
+            return path
+    _render(fig, path)
+    return path
+
+
+def _pickled(fig):
+    """``fig`` pickled, or None where it does not pickle (it is then rendered here)."""
+    try:
+        return pickle.dumps(fig)
+    except Exception:
+        return None
+
+
+def _render(fig, path):
+    """Lay out ``fig`` (a Figure, or one pickled: in a worker process) and write it to ``path``
+    as PNG, 110 dpi."""
+    import matplotlib
+
+    if isinstance(fig, bytes):
+        matplotlib.use("Agg")  # a worker draws off screen whatever display it may have
+        fig = pickle.loads(fig)
     import matplotlib.pyplot as plt
 
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
-    return path
+
+
+@contextlib.contextmanager
+def rendering_in_workers():
+    """Within the block, ``save_figure`` hands every figure to the package's worker processes
+    (``_workers``, one per core) to lay out and write, so that a report's figures render while
+    it computes; on leaving, it waits until every file is written (and raises a render's
+    error). A figure that does not pickle, or a process that cannot start workers, renders in
+    this process as outside the block."""
+    global _PENDING
+    outer, _PENDING = _PENDING, []
+    try:
+        yield
+    finally:
+        pending, _PENDING = _PENDING, outer
+        for future in pending:
+            future.result()

@@ -355,11 +355,8 @@ def _submit(kernel, signature):
     where no pool starts (a daemonic process, such as some cluster workers, may not start
     processes): the kernel then compiles in the running process."""
     module = _module(kernel)
-    try:
-        return _workers.pool().submit(_compile_in_worker, module.__name__, module.__file__,
-                                      str(_compiled.CACHE_DIR), signature)
-    except Exception:
-        return None
+    return _workers.submit(_compile_in_worker, module.__name__, module.__file__,
+                           str(_compiled.CACHE_DIR), signature)
 
 
 def _lock(module_path):

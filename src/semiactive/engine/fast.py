@@ -54,8 +54,8 @@ def road_samples(road, time):
     """(displacement [m], velocity [m/s]) of the scalar ``road`` at ``time`` [s], the grid
     ``np.arange(n) dt`` of every run (``batch.time_grid``); kept read-only for the last
     ROAD_SAMPLINGS_KEPT (road, grid) pairs, roads of one class with equal fields sharing one,
-    except a road with a field that is not a number or a string (a measured profile's arrays)
-    or a grid longer than LARGEST_KEPT_SAMPLING."""
+    except a road with a field that is not ``_plain`` (a measured profile's arrays) or a grid
+    longer than LARGEST_KEPT_SAMPLING."""
     key = _sampling_key(road, time)
     if key is None:
         return road.displacement(time), road.velocity(time)
@@ -72,13 +72,20 @@ def road_samples(road, time):
 
 
 def _sampling_key(road, time):
-    """(class, field values, samples, step) of a road whose fields are all numbers or strings
-    on a grid of at most LARGEST_KEPT_SAMPLING samples, else None."""
+    """(class, field values, samples, step) of a road whose fields are all ``_plain`` on a grid
+    of at most LARGEST_KEPT_SAMPLING samples, else None."""
     values = tuple(getattr(road, field.name) for field in dataclasses.fields(road))
-    simple = all(isinstance(v, (numbers.Number, str)) and np.ndim(v) == 0 for v in values)
-    if not simple or not 1 < time.size <= LARGEST_KEPT_SAMPLING:
+    if not all(map(_plain, values)) or not 1 < time.size <= LARGEST_KEPT_SAMPLING:
         return None
     return type(road), values, time.size, float(time[1])
+
+
+def _plain(value) -> bool:
+    """True for None, a string, one number, or a tuple of those: values that compare by value."""
+    if isinstance(value, tuple):
+        return all(map(_plain, value))
+    return value is None or isinstance(value, str) or (isinstance(value, numbers.Number)
+                                                       and np.ndim(value) == 0)
 
 
 def road_table(plan: RunPlan):

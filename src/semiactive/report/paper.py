@@ -7,7 +7,7 @@ import pathlib
 import time
 from dataclasses import asdict
 
-from .. import __version__
+from .. import __version__, plotting
 from ..progress import Progress
 from ..studies import compare
 from ..studies import goszczak2020 as study
@@ -90,20 +90,23 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
     study.compile_ahead(settings)
     hydraulic_seed.compile_ahead(settings)
     compare.compile_ahead(comparison)
-    with progress.stage("ideal dampers: chirp, step and sine"):
-        cases, paths = _ideal_runs(settings, out)
-        sensitivity = study.c_min_sensitivity(cases, settings)
-    passive, semi, car = cases["passive_chirp"], cases["semi_chirp"], cases["car"]
-    rows = study.band_table(passive, semi, cases["chirp"], settings.band_width)
-    verdict = study.claim_verdict(rows)
-    step = study.step_metrics(cases["passive_step"], cases["semi_step"])
-    with progress.stage("hydraulic damper"):
-        hydraulic_parts, hydraulic_metrics = hydraulic_section.build(out, settings, hydraulic)
-    with progress.stage("ride on ISO 8608 roads"):
-        ride_parts, ride_metrics = ride_section.build(out, ride)
-    with progress.stage("every control law compared"):
-        compare_parts, compare_metrics = compare_section.build(
-            out, compare.run_study(comparison))
+    # the figures are laid out and written by the worker processes while the parts compute
+    with plotting.rendering_in_workers():
+        with progress.stage("ideal dampers: chirp, step and sine"):
+            cases, paths = _ideal_runs(settings, out)
+            sensitivity = study.c_min_sensitivity(cases, settings)
+        passive, semi, car = cases["passive_chirp"], cases["semi_chirp"], cases["car"]
+        rows = study.band_table(passive, semi, cases["chirp"], settings.band_width)
+        verdict = study.claim_verdict(rows)
+        step = study.step_metrics(cases["passive_step"], cases["semi_step"])
+        with progress.stage("hydraulic damper"):
+            hydraulic_parts, hydraulic_metrics = hydraulic_section.build(out, settings,
+                                                                         hydraulic)
+        with progress.stage("ride on ISO 8608 roads"):
+            ride_parts, ride_metrics = ride_section.build(out, ride)
+        with progress.stage("every control law compared"):
+            compare_parts, compare_metrics = compare_section.build(
+                out, compare.run_study(comparison))
     elapsed = time.perf_counter() - start
     f_body, f_wheel = car.natural_frequencies()
     metrics = {

@@ -25,6 +25,7 @@ coefficient, and every verdict is computed from the runs.
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from dataclasses import dataclass, field
@@ -387,10 +388,20 @@ class _LawTable:
 
     def row(self, car: str, road: str, law: str):
         """The row of one car, road and law."""
-        for r in self.rows:
-            if (r.car, r.road, r.law) == (car, road, law):
-                return r
-        raise KeyError(f"no row for car {car!r}, road {road!r}, law {law!r}")
+        try:
+            return self._rows_by_key[car, road, law]
+        except KeyError:
+            raise KeyError(f"no row for car {car!r}, road {road!r}, law {law!r}") from None
+
+    @functools.cached_property
+    def _rows_by_key(self) -> dict:
+        """(car, road, law) -> row, made once per table (its rows never change)."""
+        return {(r.car, r.road, r.law): r for r in self.rows}
+
+    @functools.cached_property
+    def _findings_by_key(self) -> dict:
+        """(car, group, metric) -> Finding of ``findings``, made once per table."""
+        return {(f.car, f.group, f.metric): f for f in self.findings()}
 
     @property
     def groups(self) -> list[str]:
@@ -416,10 +427,10 @@ class _LawTable:
 
     def finding(self, car: str, group: str, metric: str) -> Finding:
         """The finding of one car, road group and metric."""
-        for f in self.findings():
-            if (f.car, f.group, f.metric) == (car, group, metric):
-                return f
-        raise KeyError(f"no finding for {car!r}, {group!r}, {metric!r}")
+        try:
+            return self._findings_by_key[car, group, metric]
+        except KeyError:
+            raise KeyError(f"no finding for {car!r}, {group!r}, {metric!r}") from None
 
     def dominating(self, car: str, group: str) -> list[str]:
         """Semi-active laws better than passive in a_w, tyre load and RMS travel at once on
