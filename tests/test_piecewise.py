@@ -46,16 +46,20 @@ def test_a_segment_is_the_matrix_exponential_solution_plus_the_steady_response()
                                + piecewise.input_matrix(CAR_VALUES) @ u, rtol=1e-10, atol=1e-12)
 
 
-def test_the_switching_car_matches_dop853_with_event_location(monkeypatch):
-    damper, law = sa.dampers.TwoState(22.0, 2200.0), sa.control.SignSwitching()
-    closed = _sine_run(damper, law)
+@pytest.mark.parametrize("law, periods, control", [
+    (sa.control.SignSwitching(), 12, "continuous (event location)"),
+    (sa.control.Skyhook(), 3, "sampled every"),  # on-off: a demand held per grid step
+])
+def test_the_switching_car_matches_dop853(monkeypatch, law, periods, control):
+    damper = sa.dampers.TwoState(22.0, 2200.0)
+    closed = _sine_run(damper, law, periods=periods)
     assert closed.provenance["integrator"] == reference.CLOSED_FORM_NAME
-    assert closed.provenance["control"] == "continuous (event location)"
+    assert closed.provenance["control"].startswith(control)
     monkeypatch.setattr(piecewise, "segment_solver", lambda plan, case: None)
-    dop = _sine_run(damper, law)
+    dop = _sine_run(damper, law, periods=periods)
     assert dop.provenance["integrator"] == reference.SOLVER_NAME
     switches = np.count_nonzero(np.diff(dop["damping_demand"][0]))
-    assert switches > 40  # the run switches about 4 times a period
+    assert switches > 3 * periods  # the run switches about 4 times a period
     # the same switching instants: the demand agrees on every sample but those next to a
     # switch, where the two event times may fall on either side of a sample
     assert np.count_nonzero(closed["damping_demand"][0] != dop["damping_demand"][0]) <= 2
