@@ -147,9 +147,13 @@ def test_a_road_sampling_is_kept_read_only_and_shared_by_equal_roads():
     iso = [sa.roads.ISO8608("B", speed=20.0, seed=3) for _ in range(2)]  # None, tuple fields
     assert fast.road_samples(iso[0], time)[0] is fast.road_samples(iso[1], time)[0]
     assert len(fast._KEPT_SAMPLINGS) == 2
-    measured = sa.roads.Measured(np.linspace(0.0, 20.0, 41), 0.01 * np.sin(np.arange(41.0)),
-                                 10.0)  # array fields: evaluated each time, never kept
-    z, _ = fast.road_samples(measured, time)
-    assert z.flags.writeable and len(fast._KEPT_SAMPLINGS) == 2
-    z[:] = 0.0  # the caller's own array: the road is not changed
-    assert np.any(measured.displacement(time) != 0.0)
+
+    def measured(height):  # compared by its arrays' values (its class compares by identity)
+        return sa.roads.Measured(np.linspace(0.0, 20.0, 41), height, 10.0)
+
+    profile = 0.01 * np.sin(np.arange(41.0))
+    kept = fast.road_samples(measured(profile), time)[0]
+    assert fast.road_samples(measured(profile.copy()), time)[0] is kept
+    other = fast.road_samples(measured(profile + 1e-6), time)[0]
+    assert len(fast._KEPT_SAMPLINGS) == 4
+    np.testing.assert_allclose(other - kept, 1e-6, rtol=1e-9)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import numbers
 from collections import OrderedDict
 
@@ -53,9 +54,8 @@ _KEPT_SAMPLINGS: OrderedDict = OrderedDict()
 def road_samples(road, time):
     """(displacement [m], velocity [m/s]) of the scalar ``road`` at ``time`` [s], the grid
     ``np.arange(n) dt`` of every run (``batch.time_grid``); kept read-only for the last
-    ROAD_SAMPLINGS_KEPT (road, grid) pairs, roads of one class with equal fields sharing one,
-    except a road with a field that is not ``_plain`` (a measured profile's arrays) or a grid
-    longer than LARGEST_KEPT_SAMPLING."""
+    ROAD_SAMPLINGS_KEPT (road, grid) pairs, roads of one class with equal fields sharing one
+    (``_field_key``), except a grid longer than LARGEST_KEPT_SAMPLING."""
     key = _sampling_key(road, time)
     if key is None:
         return road.displacement(time), road.velocity(time)
@@ -72,20 +72,34 @@ def road_samples(road, time):
 
 
 def _sampling_key(road, time):
-    """(class, field values, samples, step) of a road whose fields are all ``_plain`` on a grid
-    of at most LARGEST_KEPT_SAMPLING samples, else None."""
-    values = tuple(getattr(road, field.name) for field in dataclasses.fields(road))
-    if not all(map(_plain, values)) or not 1 < time.size <= LARGEST_KEPT_SAMPLING:
+    """(class, a key per field, samples, step) of a road whose every field has a
+    ``_field_key`` on a grid of at most LARGEST_KEPT_SAMPLING samples, else None."""
+    if not 1 < time.size <= LARGEST_KEPT_SAMPLING:
         return None
-    return type(road), values, time.size, float(time[1])
+    keys = tuple(_field_key(getattr(road, field.name)) for field in dataclasses.fields(road))
+    if any(key is _NO_KEY for key in keys):
+        return None
+    return type(road), keys, time.size, float(time[1])
 
 
-def _plain(value) -> bool:
-    """True for None, a string, one number, or a tuple of those: values that compare by value."""
+_NO_KEY = object()
+"""``_field_key`` of a value that has none."""
+
+
+def _field_key(value):
+    """A key equal for equal values: the value itself for None, a string or one number, a
+    tuple of keys for a tuple, (shape, dtype, BLAKE2 digest of the bytes) for an array (a
+    measured profile); _NO_KEY for anything else (the road is then not kept)."""
+    if value is None or isinstance(value, str) or (isinstance(value, numbers.Number)
+                                                   and np.ndim(value) == 0):
+        return value
     if isinstance(value, tuple):
-        return all(map(_plain, value))
-    return value is None or isinstance(value, str) or (isinstance(value, numbers.Number)
-                                                       and np.ndim(value) == 0)
+        keys = tuple(map(_field_key, value))
+        return _NO_KEY if any(key is _NO_KEY for key in keys) else keys
+    if isinstance(value, np.ndarray) and value.dtype.kind in "biuf":
+        data = np.ascontiguousarray(value)
+        return data.shape, data.dtype.str, hashlib.blake2b(data.tobytes()).hexdigest()
+    return _NO_KEY
 
 
 def road_table(plan: RunPlan):
