@@ -7,7 +7,6 @@ import hashlib
 import numbers
 from collections import OrderedDict
 
-import numba
 import numpy as np
 
 from . import build
@@ -23,23 +22,16 @@ def _exact_maps(plan: RunPlan):
         return np.zeros((n, 2, 32))
     rows, row_of_case = unique_rows([plan.damper_parameters[:, j]
                                      for j in range(plan.damper_parameters.shape[1])])
-    levels = _targets(type(plan.damper).target_law, np.ascontiguousarray(rows))
+    # the damper's compiled target law run as Python on the few distinct damper vectors: the
+    # same arithmetic, and no compilation in every process that prepares a run
+    target = type(plan.damper).target_law.py_func
+    levels = np.array([[target(0.0, row), target(1.0, row)] for row in rows], dtype=float)
     coefficients = levels[row_of_case].reshape(-1)
     combos, combo_of_level = unique_rows([np.repeat(plan.car_values[:, j], 2)
                                           for j in range(5)] + [coefficients])
     phi, gain = exact_step_matrices(*combos.T, plan.dt)
     packed = np.concatenate([phi, gain], axis=-1).reshape(len(combos), 32)
     return np.ascontiguousarray(packed[combo_of_level].reshape(n, 2, 32))
-
-
-@numba.njit
-def _targets(target_law, rows):
-    """(n_rows, 2) actuator targets of the damper vectors ``rows`` at demand 0 and 1."""
-    out = np.empty((rows.shape[0], 2))
-    for r in range(rows.shape[0]):
-        out[r, 0] = target_law(0.0, rows[r])
-        out[r, 1] = target_law(1.0, rows[r])
-    return out
 
 
 ROAD_SAMPLINGS_KEPT = 16

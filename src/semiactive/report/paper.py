@@ -86,10 +86,12 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     # every part's kernels, in the order the parts need them, compiled by worker processes
-    # (one per core) while the parts run: a cold run's compilation then overlaps itself
+    # (one per core) while the parts run: a cold run's compilation then overlaps itself. The
+    # parts run in the order that needs the fewest kernels first (the ride study and the
+    # hysteresis study use only the first two), not in the report's order
     study.compile_ahead(settings)
-    hydraulic_seed.compile_ahead(settings)
     compare.compile_ahead(comparison)
+    hydraulic_seed.compile_ahead(settings)
     # the figures are laid out and written by the worker processes while the parts compute
     with plotting.rendering_in_workers():
         with progress.stage("ideal dampers: chirp, step and sine"):
@@ -99,14 +101,14 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
         rows = study.band_table(passive, semi, cases["chirp"], settings.band_width)
         verdict = study.claim_verdict(rows)
         step = study.step_metrics(cases["passive_step"], cases["semi_step"])
-        with progress.stage("hydraulic damper"):
-            hydraulic_parts, hydraulic_metrics = hydraulic_section.build(out, settings,
-                                                                         hydraulic)
         with progress.stage("ride on ISO 8608 roads"):
             ride_parts, ride_metrics = ride_section.build(out, ride)
         with progress.stage("every control law compared"):
             compare_parts, compare_metrics = compare_section.build(
                 out, compare.run_study(comparison))
+        with progress.stage("hydraulic damper"):
+            hydraulic_parts, hydraulic_metrics = hydraulic_section.build(out, settings,
+                                                                         hydraulic)
     elapsed = time.perf_counter() - start
     f_body, f_wheel = car.natural_frequencies()
     metrics = {

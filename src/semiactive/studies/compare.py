@@ -620,13 +620,15 @@ class CompareStudy:
 
 
 def run_study(settings: CompareSettings | None = None) -> CompareStudy:
-    """Run the table, the gains of every car and the hysteresis study."""
+    """Run the hysteresis study, the table and the gains of every car (the hysteresis study
+    first: it needs only the seed's kernel, so on a cold cache it runs while the kernels of
+    the other laws compile; no result depends on the order)."""
     settings = settings or CompareSettings()
     start = time.perf_counter()
+    hysteresis = run_hysteresis(settings.hysteresis)
     table = run_comparison(settings)
     gains = {setup.name: run_gains(setup, settings, table.laws[setup.name])
              for setup in table.setups}
-    hysteresis = run_hysteresis(settings.hysteresis)
     return CompareStudy(table, gains, hysteresis, time.perf_counter() - start)
 
 
