@@ -157,3 +157,17 @@ def test_a_road_sampling_is_kept_read_only_and_shared_by_equal_roads():
     other = fast.road_samples(measured(profile + 1e-6), time)[0]
     assert len(fast._KEPT_SAMPLINGS) == 4
     np.testing.assert_allclose(other - kept, 1e-6, rtol=1e-9)
+
+
+def test_road_samplings_are_dropped_oldest_first_beyond_their_memory(monkeypatch):
+    fast._KEPT_SAMPLINGS.clear()
+    time = np.arange(1001) * 1e-3
+    monkeypatch.setattr(fast, "KEPT_SAMPLING_BYTES", 3 * 2 * time.nbytes)  # three samplings
+    roads = [sa.roads.Sine(0.01, f) for f in (1.0, 2.0, 3.0, 4.0)]
+    first = fast.road_samples(roads[0], time)[0]
+    for road in roads[1:3]:
+        fast.road_samples(road, time)
+    assert fast.road_samples(roads[0], time)[0] is first  # used again: now the newest
+    fast.road_samples(roads[3], time)  # drops the oldest, 2 Hz
+    assert [key[1][1] for key in fast._KEPT_SAMPLINGS] == [3.0, 1.0, 4.0]
+    fast._KEPT_SAMPLINGS.clear()

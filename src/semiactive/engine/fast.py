@@ -34,20 +34,21 @@ def _exact_maps(plan: RunPlan):
     return np.ascontiguousarray(packed[combo_of_level].reshape(n, 2, 32))
 
 
-ROAD_SAMPLINGS_KEPT = 16
-"""Road samplings ``road_samples`` keeps (the most recently used): a study running every law
-over the same roads evaluates each road once [-]."""
-LARGEST_KEPT_SAMPLING = 2 ** 18
-"""Samples of the longest sampling kept (2 MB per array; longer ones are evaluated each
+KEPT_SAMPLING_BYTES = 128 * 2 ** 20
+"""Memory ``road_samples`` may hold in road samplings, the least recently used dropped first:
+a study running every law over the same roads (a law comparison: 19 roads of 100,000
+samples, 30 MB) evaluates each road once [bytes]."""
+LARGEST_KEPT_SAMPLING = 2 ** 20
+"""Samples of the longest sampling kept (8 MB per array; longer ones are evaluated each
 time) [-]."""
 _KEPT_SAMPLINGS: OrderedDict = OrderedDict()
 
 
 def road_samples(road, time):
     """(displacement [m], velocity [m/s]) of the scalar ``road`` at ``time`` [s], the grid
-    ``np.arange(n) dt`` of every run (``batch.time_grid``); kept read-only for the last
-    ROAD_SAMPLINGS_KEPT (road, grid) pairs, roads of one class with equal fields sharing one
-    (``_field_key``), except a grid longer than LARGEST_KEPT_SAMPLING."""
+    ``np.arange(n) dt`` of every run (``batch.time_grid``); kept read-only within
+    KEPT_SAMPLING_BYTES, roads of one class with equal fields sharing one (``_field_key``),
+    except a grid longer than LARGEST_KEPT_SAMPLING."""
     key = _sampling_key(road, time)
     if key is None:
         return road.displacement(time), road.velocity(time)
@@ -57,8 +58,10 @@ def road_samples(road, time):
         for array in samples:
             array.flags.writeable = False
         _KEPT_SAMPLINGS[key] = samples
-        if len(_KEPT_SAMPLINGS) > ROAD_SAMPLINGS_KEPT:
+        while sum(z.nbytes + v.nbytes for z, v in _KEPT_SAMPLINGS.values()) > \
+                KEPT_SAMPLING_BYTES:
             _KEPT_SAMPLINGS.popitem(last=False)
+        return samples
     _KEPT_SAMPLINGS.move_to_end(key)
     return _KEPT_SAMPLINGS[key]
 
