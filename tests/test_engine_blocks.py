@@ -171,3 +171,17 @@ def test_road_samplings_are_dropped_oldest_first_beyond_their_memory(monkeypatch
     fast.road_samples(roads[3], time)  # drops the oldest, 2 Hz
     assert [key[1][1] for key in fast._KEPT_SAMPLINGS] == [3.0, 1.0, 4.0]
     fast._KEPT_SAMPLINGS.clear()
+
+
+def test_a_road_class_that_is_not_a_dataclass_of_its_own_is_not_kept():
+    class Scaled(sa.roads.Sine):  # holds a value that is not a field: never shared
+        def __init__(self, scale):
+            super().__init__(0.01, 2.0)
+            object.__setattr__(self, "scale", scale)
+
+        def displacement(self, time):
+            return self.scale * super().displacement(time)
+
+    time = np.arange(101) * 1e-3
+    small, large = (fast.road_samples(Scaled(s), time)[0] for s in (1.0, 2.0))
+    np.testing.assert_allclose(large, 2.0 * small, rtol=1e-15)

@@ -68,8 +68,11 @@ def road_samples(road, time):
 
 def _sampling_key(road, time):
     """(class, a key per field, samples, step) of a road whose every field has a
-    ``_field_key`` on a grid of at most LARGEST_KEPT_SAMPLING samples, else None."""
-    if not 1 < time.size <= LARGEST_KEPT_SAMPLING:
+    ``_field_key`` on a grid of at most LARGEST_KEPT_SAMPLING samples, else None. A road is a
+    function of its fields (the contract of ``roads.base``); a subclass that is not a
+    dataclass of its own may hold more, and is not kept."""
+    if not 1 < time.size <= LARGEST_KEPT_SAMPLING or \
+            "__dataclass_fields__" not in vars(type(road)):
         return None
     keys = tuple(_field_key(getattr(road, field.name)) for field in dataclasses.fields(road))
     if any(key is _NO_KEY for key in keys):

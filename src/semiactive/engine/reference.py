@@ -16,11 +16,10 @@ It is slow and meant for validating the compiled engine, one case at a time.
 from __future__ import annotations
 
 import numpy as np
+from scipy.integrate import solve_ivp
 
 from .. import metrics
 from ..signals import evaluate
-from scipy.integrate import solve_ivp
-
 from . import piecewise
 from .batch import RunPlan
 from .segments import ACTUATOR, CaseControl, evaluate_segments, integrate
@@ -35,9 +34,10 @@ ATOL = 1e-12
 def solver_name(plan: RunPlan) -> str:
     """How the reference solves ``plan``: CLOSED_FORM_NAME when every case has a closed form
     (``piecewise.segment_solver``), SOLVER_NAME (DOP853) when none has, else MIXED_NAME."""
-    closed = {piecewise.segment_solver(plan, i) is not None for i in range(plan.n_cases)}
-    return {frozenset({True}): CLOSED_FORM_NAME,
-            frozenset({False}): SOLVER_NAME}.get(frozenset(closed), MIXED_NAME)
+    closed = [piecewise.segment_solver(plan, i) is not None for i in range(plan.n_cases)]
+    if all(closed):
+        return CLOSED_FORM_NAME
+    return MIXED_NAME if any(closed) else SOLVER_NAME
 
 
 def force_law(damper_class):

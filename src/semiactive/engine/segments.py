@@ -153,8 +153,7 @@ def integrate(plan: RunPlan, road, control: CaseControl, rhs, state, *, method, 
                 events.append(control.switching_event(demand, road))
             options = {} if jac is None else {"jac": jac}
             sol = solver(rhs, (t0, stop), state, method=method, rtol=rtol, atol=atol,
-                            dense_output=True, events=events or None, args=(demand,),
-                            **options)
+                         dense_output=True, events=events or None, args=(demand,), **options)
             if not sol.success:
                 raise SimulationError(
                     f"{method} solver failed at t={sol.t[-1]:.6g} s: {sol.message}; check the "
