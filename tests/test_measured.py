@@ -427,3 +427,9 @@ def test_a_blank_first_line_is_named(tmp_path, start):
     path = write(tmp_path, "blank_start.csv", (start + "0, 1\n1, 2\n2, 3\n3, 4\n").encode())
     with pytest.raises(ParameterError, match="blank_start.csv, line 1: blank line"):
         Measured.from_csv(path, speed=1.0, distance_unit="m", height_unit="m")
+
+
+def test_two_profiles_compare_by_identity():
+    distance = np.linspace(0.0, 20.0, 41)
+    a, b = (Measured(distance, 0.01 * np.sin(distance), 10.0) for _ in range(2))
+    assert a == a and a != b and len({a, b}) == 2

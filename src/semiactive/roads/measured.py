@@ -179,7 +179,14 @@ class Measured(Road):
     Time 0 is the first sample; ``natural_duration`` = (distance[-1] - distance[0]) / speed.
     Heights between samples come from a C2 cubic spline, velocity is speed times its exact
     slope. Build from files with ``Measured.from_csv`` and ``Measured.from_crg``.
+
+    Two profiles compare by identity (arrays have no single truth value): ``eq=False`` alone
+    would inherit the field-less comparison of ``Road``, under which every two profiles are
+    equal.
     """
+
+    __eq__ = object.__eq__
+    __hash__ = object.__hash__
 
     distance: np.ndarray
     height: np.ndarray
