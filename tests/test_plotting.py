@@ -22,6 +22,7 @@ def _figure():
 
 
 def test_a_figure_rendered_by_a_worker_is_the_one_rendered_here(tmp_path):
+    open_before = set(plt.get_fignums())  # other tests of this process may leave some open
     here = plotting.save_figure(_figure(), tmp_path / "here.png")
     with plotting.rendering_in_workers():
         there = plotting.save_figure(_figure(), tmp_path / "there.png")
@@ -30,4 +31,4 @@ def test_a_figure_rendered_by_a_worker_is_the_one_rendered_here(tmp_path):
         local = plotting.save_figure(unpicklable, tmp_path / "local.png")
         assert local.exists()
     assert there.read_bytes() == here.read_bytes()
-    assert plt.get_fignums() == []  # every figure closed
+    assert set(plt.get_fignums()) <= open_before  # every figure of this test closed
