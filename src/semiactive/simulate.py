@@ -44,7 +44,8 @@ def simulate(car: QuarterCar, damper: Damper, controller: Controller, road: Road
     signals : list of str or None - time histories to keep; None keeps all, [] none (the
         summary is always computed) [-]
     method : str - "fast" (compiled batch engine) or "reference" (scipy solve_ivp with event
-        location where the law allows it; slow, for validation)
+        location where the law allows it, in closed form where the car is linear between
+        switches on a Sine road; one case at a time, for validation)
     integrator : str - "auto", "exact" (exact discretisation with a piecewise-constant
         coefficient) or "rk4" (classical Runge-Kutta, any damper)
     initial_state : array_like, "road" or None - [body displacement, body velocity, wheel
