@@ -35,7 +35,7 @@ def test_a_segment_is_the_matrix_exponential_solution_plus_the_steady_response()
         p0, p = mode.steady_state(np.array([t0, time])).T
         expected = expm(a * (time - t0)) @ (start - p0) + p
         np.testing.assert_allclose(got[:, k], expected, rtol=1e-12, atol=1e-14)
-        np.testing.assert_allclose(mode.state(t0, modal, time), expected, rtol=1e-12,
+        np.testing.assert_allclose(mode.states(t0, modal, time), expected, rtol=1e-12,
                                    atol=1e-14)
     # the steady response solves s' = A s + B u
     omega = 2 * np.pi * 3.0

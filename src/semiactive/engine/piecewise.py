@@ -30,6 +30,8 @@ from ..roads import Sine
 
 CHECKS_PER_PERIOD = 32
 """Checks of the event functions per period of the fastest motion of a segment [-]."""
+CHECKS_AT_ONCE = 64
+"""Check times whose states one call of the closed form evaluates [-]."""
 MAX_CONDITION = 1e8
 """Largest condition number of the modal matrix V for which the closed form is used [-]."""
 ROOT_TOLERANCE = 4 * np.finfo(float).eps
@@ -75,37 +77,31 @@ class Mode:
         self.check_step = 2.0 * np.pi / (fastest * CHECKS_PER_PERIOD)
 
     def steady_state(self, time):
-        """p(t) (4, n): the steady response to the road at ``time`` (n,) [s] [m, m/s]."""
-        return np.real(self.steady[:, None] * np.exp(1j * self.omega * time)[None, :])
+        """p(t) at ``time`` (one [s], or (n,)): (4,) or (4, n) [m, m/s]."""
+        return np.real(np.multiply.outer(self.steady, np.exp(1j * self.omega * time)))
 
     def modal(self, t0, state):
         """Modal coordinates V^-1 (s(t0) - p(t0)) of the segment starting at ``t0`` [s] in
         ``state`` (4,) [m, m/s, m, m/s]."""
-        return self.inverse @ (state - self.steady_state(np.array([t0]))[:, 0])
+        return self.inverse @ (state - self.steady_state(t0))
 
     def states(self, t0, modal, time):
-        """s(t) (4, n) at ``time`` (n,) [s] of the segment from ``t0`` [s] [m, m/s, m, m/s]."""
-        decay = np.exp(np.outer(self.eigenvalues, time - t0))
-        return np.real(self.vectors @ (modal[:, None] * decay)) + self.steady_state(time)
-
-    def state(self, t0, modal, time: float):
-        """s(t) (4,) at one ``time`` [s] of the segment from ``t0`` [s] [m, m/s, m, m/s]."""
-        free = self.vectors @ (modal * np.exp(self.eigenvalues * (time - t0)))
-        return np.real(free + self.steady * np.exp(1j * self.omega * time))
+        """s(t) at ``time`` (one [s], or (n,)) of the segment from ``t0`` [s]: (4,) or (4, n)
+        [m, m/s, m, m/s]."""
+        decay = np.exp(np.multiply.outer(self.eigenvalues, np.subtract(time, t0)))
+        free = self.vectors @ (modal * decay.T).T
+        return np.real(free) + self.steady_state(time)
 
 
 class SineSegments:
     """The segment solver of one case: called as ``solve_ivp`` is by ``segments.integrate``
-    (the state's fifth entry, the actuator, is the damper coefficient and stays constant)."""
+    (the state's fifth entry, the actuator, is the damper coefficient and stays constant).
 
-    def __init__(self, car_values, road: Sine, modes: dict):
-        self.car_values, self.road, self.modes = car_values, road, modes
+    modes : dict - damper coefficient -> Mode, one per level of the damper [N s/m]
+    """
 
-    def mode(self, coefficient) -> Mode:
-        """The closed form at damper coefficient ``coefficient`` [N s/m]."""
-        if coefficient not in self.modes:
-            self.modes[coefficient] = Mode(self.car_values, coefficient, self.road)
-        return self.modes[coefficient]
+    def __init__(self, modes: dict):
+        self.modes = modes
 
     def __call__(self, rhs, span, state, events=None, **_):
         """Solve from span[0] to span[1] [s] from ``state`` (5,), stopping at the first
@@ -114,7 +110,7 @@ class SineSegments:
         t0, t1 = float(span[0]), float(span[1])
         state = np.asarray(state, float)
         actuator = state[4]
-        mode = self.mode(float(actuator))
+        mode = self.modes[float(actuator)]  # the actuator sits at one of the damper's levels
         modal = mode.modal(t0, state[:4])
 
         def dense(time):
@@ -122,7 +118,7 @@ class SineSegments:
             return np.vstack([mode.states(t0, modal, time), np.full(time.size, actuator)])
 
         def at(time):
-            return np.append(mode.state(t0, modal, time), actuator)
+            return np.append(mode.states(t0, modal, time), actuator)
 
         events = list(events or [])
         end, fired = t1, [np.empty(0) for _ in events]
@@ -141,8 +137,8 @@ def _first_event(events, dense, at, t0, t1, step, state):
     (5,) at one); (t1, empty arrays) when none fires."""
     previous = [event(t0, state) for event in events]
     a = t0
-    while a < t1:
-        times = np.minimum(a + step * np.arange(1, 65), t1)
+    while a < t1:  # CHECKS_AT_ONCE check times evaluated in one call of the closed form
+        times = np.minimum(a + step * np.arange(1, CHECKS_AT_ONCE + 1), t1)
         times = times[: int(np.searchsorted(times, t1)) + 1]
         states = dense(times)
         for k, b in enumerate(times):
@@ -189,4 +185,4 @@ def segment_solver(plan, case: int):
         modes[coefficient] = Mode(car_values, coefficient, road)
     if max(mode.condition for mode in modes.values()) > MAX_CONDITION:
         return None
-    return SineSegments(car_values, road, modes)
+    return SineSegments(modes)
