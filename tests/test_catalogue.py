@@ -8,6 +8,7 @@ import io
 
 import semiactive as sa
 from semiactive import catalogue, cli
+from semiactive.parameter_sets import load
 
 
 def test_every_component_documents_every_parameter_with_its_unit():
@@ -21,7 +22,7 @@ def test_every_component_documents_every_parameter_with_its_unit():
 def test_the_catalogue_holds_the_library():
     names = {c.kind: {x.name for x in catalogue.components(c.kind)} for c in
              catalogue.components()}
-    assert set(sa.parameter_sets()) == names["parameter-sets"]
+    assert set(sa.parameter_sets("all")) == names["parameter-sets"]
     assert {"Chirp", "Step", "ISO8608", "Measured"} <= names["roads"]
     assert {"Linear", "TwoState", "Continuous", "Hydraulic", "Active"} == names["dampers"]
     assert {"Passive", "SignSwitching", "Skyhook", "ClippedLQR", "ActiveLQR"} <= names["laws"]
@@ -31,6 +32,25 @@ def test_the_catalogue_holds_the_library():
     assert "10.21595/jve.2020.20578" in hydraulic.source
     seed = next(c for c in catalogue.components("parameter-sets") if c.name == "goszczak2020")
     assert {p.name: p.default for p in seed.parameters}["sprung_mass"] == 350.0
+
+
+def test_the_half_and_full_car_sets_list_their_body_corners_and_damping():
+    listed = {c.name: c for c in catalogue.components("parameter-sets")}
+    assert {"ikenaga2000", "ikenaga2000_half"} <= set(listed)
+    full = {p.name: p for p in listed["ikenaga2000"].parameters}
+    car = sa.parameter_set("ikenaga2000")
+    assert (full["roll_inertia"].default, full["roll_inertia"].unit) == (car.roll_inertia,
+                                                                         "kg m^2")
+    assert full["rear.spring_stiffness"].default == car.rear.spring_stiffness
+    assert full["rear.spring_stiffness"].unit == "N/m"
+    assert full["front.unsprung_mass"].meaning.startswith("front corners: ")
+    damping = dict(zip(car.corner_names, load("ikenaga2000").damping))
+    assert {name: full[f"damping.{name}"].default for name in car.corner_names} == damping
+    assert "front" not in full and "10.1109/ACC.2000.876977" in listed["ikenaga2000"].source
+    half = {p.name: p for p in listed["ikenaga2000_half"].parameters}
+    assert set(half) >= {"pitch_inertia", "front.tyre_stiffness", "damping.front",
+                         "damping.rear"} and "roll_inertia" not in half
+    assert half["front.unsprung_mass"].meaning.startswith("front corner: ")
 
 
 def test_docstring_entries_span_lines_and_share_names():
@@ -68,6 +88,8 @@ def test_semiactive_list_prints_each_kind_with_units_and_sources():
     assert "    piston_diameter = 0.04 [m]  piston diameter D" in out
     assert "    hydraulic.flow_rate = 0.001144 [m^3/s]  its hydraulic damper's" in out
     assert "    soft_damping = 22.0 [N s/m]" in out and "hydraulic damper: Goszczak" in out
+    assert "  ikenaga2000_half: Half car" in out
+    assert "    damping.rear_left = 1620.0 [N s/m]  nominal passive damper" in out
     assert "Karnopp, Crosby & Harwood 1974" in out and "ISO 8608:2016" in out
     code, laws, _ = _run(["list", "laws"])
     assert code == 0 and laws.startswith("Laws\n") and "Dampers" not in laws

@@ -16,7 +16,9 @@ import re
 
 from . import control, dampers, roads
 from ._validation import check_choice
-from .parameter_sets import load, parameter_sets
+from .cars import Corner
+from .parameter_sets import (ParameterSet, VehicleParameterSet, load,
+                             parameter_sets)
 
 KINDS = ("parameter-sets", "roads", "dampers", "laws")
 """What `semiactive list` can list, in its order."""
@@ -111,31 +113,61 @@ def components(kind: str | None = None) -> list[Component]:
         check_choice("list", "kind", kind, KINDS)
     out = []
     if kind in (None, "parameter-sets"):
-        for name in parameter_sets():
+        for name in parameter_sets("all"):
             chosen = load(name)
-            documented = documented_fields(type(chosen.car))
-            parameters = [Parameter(f.name, getattr(chosen.car, f.name),
-                                    *documented.get(f.name, ("", "")))
-                          for f in dataclasses.fields(chosen.car)]
-            parameters.append(Parameter("damping", chosen.damping, "N s/m",
-                                        "nominal passive damper coefficient"))
-            if chosen.soft_damping is not None:
-                parameters.append(Parameter("soft_damping", chosen.soft_damping, "N s/m",
-                                            "soft level of its two-state damper"))
-            hydraulic = documented_fields(dampers.Hydraulic)
-            for field, value in (chosen.hydraulic or {}).items():
-                unit, meaning = hydraulic[field]
-                parameters.append(Parameter(f"hydraulic.{field}", value, unit,
-                                            f"its hydraulic damper's {meaning}"))
+            parameters = (_vehicle_parameters(chosen) if isinstance(chosen, VehicleParameterSet)
+                          else _quarter_car_parameters(chosen))
             source = chosen.reference + (f"; hydraulic damper: {chosen.hydraulic_source}"
-                                          if chosen.hydraulic_source else "")
-            out.append(Component("parameter-sets", name, chosen.title, tuple(parameters),
-                                 source))
+                                          if getattr(chosen, "hydraulic_source", "") else "")
+            out.append(Component("parameter-sets", name, chosen.title, parameters, source))
     for each in _MODULES:
         if kind in (None, each):
             out += [Component(each, cls.__name__, _summary(cls), _parameters(cls),
                               cls.citation) for cls in classes(each).values()]
     return out
+
+
+def _car_parameters(car, prefix="", owner="") -> list[Parameter]:
+    """The fields of ``car`` (a quarter car, a half or full car's body or one of its corners)
+    as parameters, named ``prefix + field``; ``owner`` ("its front corner's") leads each
+    meaning."""
+    documented = documented_fields(type(car))
+    return [Parameter(prefix + f.name, getattr(car, f.name),
+                      documented.get(f.name, ("", ""))[0],
+                      owner + documented.get(f.name, ("", ""))[1])
+            for f in dataclasses.fields(car) if not isinstance(getattr(car, f.name), Corner)]
+
+
+def _quarter_car_parameters(chosen: ParameterSet) -> tuple[Parameter, ...]:
+    """The quarter car of a parameter set, its damping levels and its hydraulic damper."""
+    parameters = _car_parameters(chosen.car)
+    parameters.append(Parameter("damping", chosen.damping, "N s/m",
+                                "nominal passive damper coefficient"))
+    if chosen.soft_damping is not None:
+        parameters.append(Parameter("soft_damping", chosen.soft_damping, "N s/m",
+                                    "soft level of its two-state damper"))
+    hydraulic = documented_fields(dampers.Hydraulic)
+    for field, value in (chosen.hydraulic or {}).items():
+        unit, meaning = hydraulic[field]
+        parameters.append(Parameter(f"hydraulic.{field}", value, unit,
+                                    f"its hydraulic damper's {meaning}"))
+    return tuple(parameters)
+
+
+def _vehicle_parameters(chosen: VehicleParameterSet) -> tuple[Parameter, ...]:
+    """The body of a half or full car's parameter set, each of its corner types (front,
+    rear) and the nominal passive damping at each corner."""
+    car = chosen.car
+    parameters = _car_parameters(car)
+    for side in ("front", "rear"):
+        at = [corner for corner in car.corner_names if corner.startswith(side)]
+        parameters += _car_parameters(getattr(car, side), f"{side}.",
+                                      f"{side} corner{'s' if len(at) > 1 else ''}: ")
+    for corner, coefficient in zip(car.corner_names, chosen.damping):
+        parameters.append(Parameter(f"damping.{corner}", coefficient, "N s/m",
+                                    "nominal passive damper coefficient of the "
+                                    f"{corner.replace('_', ' ')} corner"))
+    return tuple(parameters)
 
 
 def _shown(value) -> str:
