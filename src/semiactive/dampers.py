@@ -116,6 +116,14 @@ class Damper:
         return (f"{type(self).__name__} damper: left the range of its model in {n_cases} "
                 f"case(s), worst case {worst} for {100 * share:.2f} % of its samples")
 
+    @classmethod
+    def level_coefficients(cls, q) -> tuple[float, float]:
+        """(soft, firm): the actuator state [N s/m, for a damper with ``exact_levels``] at
+        demand 0 and at demand 1 for the damper vector ``q``, from the compiled ``target_law``
+        run as Python (the same arithmetic, and nothing compiled in the process that asks)."""
+        target = cls.target_law.py_func
+        return float(target(0.0, q)), float(target(1.0, q))
+
     @property
     def exact_levels(self) -> bool:
         """True when the exact integrator applies: a force -a v with the actuator at one of

@@ -22,10 +22,7 @@ def _exact_maps(plan: RunPlan):
         return np.zeros((n, 2, 32))
     rows, row_of_case = unique_rows([plan.damper_parameters[:, j]
                                      for j in range(plan.damper_parameters.shape[1])])
-    # the damper's compiled target law run as Python on the few distinct damper vectors: the
-    # same arithmetic, and no compilation in every process that prepares a run
-    target = type(plan.damper).target_law.py_func
-    levels = np.array([[target(0.0, row), target(1.0, row)] for row in rows], dtype=float)
+    levels = np.array([type(plan.damper).level_coefficients(row) for row in rows], dtype=float)
     coefficients = levels[row_of_case].reshape(-1)
     combos, combo_of_level = unique_rows([np.repeat(plan.car_values[:, j], 2)
                                           for j in range(5)] + [coefficients])

@@ -177,12 +177,8 @@ def segment_solver(plan, case: int):
     if type(road) is not Sine or type(damper).active or not damper.exact_levels:
         return None
     car_values = plan.car_values[case]
-    target = type(damper).target_law
-    q = plan.damper_parameters[case]
-    modes = {}
-    for demand in (0.0, 1.0):
-        coefficient = float(target(demand, q))
-        modes[coefficient] = Mode(car_values, coefficient, road)
+    modes = {coefficient: Mode(car_values, coefficient, road)
+             for coefficient in type(damper).level_coefficients(plan.damper_parameters[case])}
     if max(mode.condition for mode in modes.values()) > MAX_CONDITION:
         return None
     return SineSegments(modes)

@@ -14,7 +14,7 @@ import json
 import math
 import pathlib
 
-from .. import __version__
+from .. import __version__, plotting
 from ..studies import compare
 from ..studies import frequency as freq
 from ..studies.compare import KMH, TABLE_METRICS
@@ -496,17 +496,17 @@ def write_report(out_dir, study, timing=None, cars=None) -> dict:
     out = pathlib.Path(out_dir)
     if study is None and cars is None:
         raise ValueError("write_report: give a quarter-car study, a car comparison or both")
-    parts, metrics = (build(out, study) if study is not None
-                      else ([], {"semiactive_version": __version__}))
-    if cars is not None:
-        car_parts, metrics["car_comparison"] = build_cars(out, cars)
-        parts += car_parts
-    if timing is not None:
-        from . import jsonable
-        from .timing_section import timing_section
+    with plotting.rendering_in_workers():  # the figures laid out and written two at a time
+        parts, metrics = (build(out, study) if study is not None
+                          else ([], {"semiactive_version": __version__}))
+        if cars is not None:
+            car_parts, metrics["car_comparison"] = build_cars(out, cars)
+            parts += car_parts
+        if timing is not None:
+            from .timing_section import timing_section
 
-        parts.append(timing_section(timing, out))
-        metrics["timing"] = jsonable(timing.to_dict())
+            parts.append(timing_section(timing, out))
+            metrics["timing"] = jsonable(timing.to_dict())
     (out / "metrics.json").write_text(json.dumps(metrics, indent=2))
     settings = {}
     if study is not None:

@@ -16,7 +16,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from .. import __version__
-from ..plotting import save_figure
+from ..plotting import rendering_in_workers, save_figure
 from ..studies.change import EQUAL_WITHIN
 from ..studies.scenario import FIGURE_SIGNAL, ScenarioResult, slug
 from . import html, jsonable
@@ -151,11 +151,12 @@ def write_scenario(out_dir, result: ScenarioResult, scenario_file) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     scenario, units = result.scenario, result.scenario.units
     figures = {}
-    for i, road in enumerate(result.roads):
-        stem = f"scenario_{i + 1}_{slug(road.label)}"
-        figures[road.label] = (fig_changes(road, units, out / f"{stem}_changes.png").name,
-                               fig_window(road, out / f"{stem}_{FIGURE_SIGNAL}.png").name)
-    histories = write_histories(out, result)
+    with rendering_in_workers():  # the figures written while the histories are
+        for i, road in enumerate(result.roads):
+            stem = f"scenario_{i + 1}_{slug(road.label)}"
+            figures[road.label] = (fig_changes(road, units, out / f"{stem}_changes.png").name,
+                                   fig_window(road, out / f"{stem}_{FIGURE_SIGNAL}.png").name)
+        histories = write_histories(out, result)
     settings = {"run": dataclasses.asdict(scenario.run),
                 "car": {"name": scenario.car_name, **dataclasses.asdict(scenario.car)},
                 "passive": {"damper": repr(scenario.passive)},

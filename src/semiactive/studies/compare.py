@@ -68,8 +68,46 @@ JERK_GRID_LIMIT = 1.5
 """Peak jerk growing more than this when the step is halved is set by the grid, not the law [-]."""
 
 
+class _SharedSettings:
+    """What the quarter cars' (``CompareSettings``) and the half and full cars'
+    (``CarCompareSettings``) comparison settings share: the checks of their common fields and
+    the ISO-road part."""
+
+    def _check_shared(self, owner: str):
+        """Check (and normalise the ``speeds`` of) the fields both settings have, in the name
+        of ``owner``; ParameterError on the first that breaks its rule."""
+        if not isinstance(self.seed_range_row, bool):
+            raise ParameterError(f"{owner}: `seed_range_row`={self.seed_range_row!r} must be "
+                                 "True or False")
+        iso8608.check_road_class(owner, self.road_class)
+        object.__setattr__(self, "speeds", ride._speeds(owner, self.speeds))
+        kmh = [round(v / KMH) for v in self.speeds]
+        if len(set(kmh)) != len(kmh):
+            raise ParameterError(f"{owner}: `speeds` must differ by at least 1 km/h (they name "
+                                 f"the rows), got {[round(v / KMH, 2) for v in self.speeds]}")
+        check_numbers(owner, self, {
+            "soft_ratio": ("positive", "-"), "firm_ratio": ("positive", "-"),
+            "active_force_ratio": ("positive", "-"), "duration": ("positive", "s"),
+            "transient_duration": ("positive", "s"), "bump_height": ("finite", "m"),
+            "bump_length": ("positive", "m"), "bump_speed": ("positive", "m/s"),
+            "bump_start": ("non_negative", "s"), "dt": ("positive", "s")})
+        check_integers(owner, self, {"seeds": 1})
+        if not self.soft_ratio < 1.0 < self.firm_ratio:
+            raise ParameterError(
+                f"{owner}: need `soft_ratio` < 1 < `firm_ratio` (the semi-active range around "
+                f"the passive damper), got {self.soft_ratio} and {self.firm_ratio}")
+        if self.dt > 5e-3:
+            raise ParameterError(f"{owner}: `dt`={self.dt} s is too coarse for the ISO 2631-1 "
+                                 "Wk weighting (sample rate >= 200 Hz): use dt <= 0.005 s")
+
+    def ride_settings(self) -> ride.RideSettings:
+        """The ISO-road part as ``RideSettings``, for ``ride.iso_road``."""
+        return ride.RideSettings(road_class=self.road_class, speeds=self.speeds,
+                                 seeds=self.seeds, duration=self.duration, dt=self.dt)
+
+
 @dataclass(frozen=True)
-class CompareSettings:
+class CompareSettings(_SharedSettings):
     """Settings of the law comparison (SI units).
 
     cars : tuple of str - parameter sets compared [-]
@@ -132,46 +170,21 @@ class CompareSettings:
         for name in cars:
             check_choice(owner, "cars", name, list(parameter_sets()))
         object.__setattr__(self, "cars", cars)
-        if not isinstance(self.seed_range_row, bool):
-            raise ParameterError(f"{owner}: `seed_range_row`={self.seed_range_row!r} must be "
-                                 "True or False")
-        iso8608.check_road_class(owner, self.road_class)
-        object.__setattr__(self, "speeds", ride._speeds(owner, self.speeds))
-        kmh = [round(v / KMH) for v in self.speeds]
-        if len(set(kmh)) != len(kmh):
-            raise ParameterError(f"{owner}: `speeds` must differ by at least 1 km/h (they name "
-                                 f"the rows), got {[round(v / KMH, 2) for v in self.speeds]}")
+        self._check_shared(owner)
         check_numbers(owner, self, {
-            "soft_ratio": ("positive", "-"), "firm_ratio": ("positive", "-"),
-            "active_force_ratio": ("positive", "-"), "duration": ("positive", "s"),
-            "transient_duration": ("positive", "s"), "step_height": ("finite", "m"),
-            "step_time": ("non_negative", "s"), "bump_height": ("finite", "m"),
-            "bump_length": ("positive", "m"), "bump_speed": ("positive", "m/s"),
-            "bump_start": ("non_negative", "s"), "dt": ("positive", "s"),
+            "step_height": ("finite", "m"), "step_time": ("non_negative", "s"),
             "frequency_min": ("positive", "Hz"), "frequency_max": ("positive", "Hz"),
             "sine_amplitude": ("positive", "m"), "frequency_dt": ("positive", "s"),
             "settle_time": ("non_negative", "s"), "window": ("positive", "s")})
-        check_integers(owner, self, {"seeds": 1, "frequency_count": 2})
-        if not self.soft_ratio < 1.0 < self.firm_ratio:
-            raise ParameterError(
-                f"{owner}: need `soft_ratio` < 1 < `firm_ratio` (the semi-active range around "
-                f"the passive damper), got {self.soft_ratio} and {self.firm_ratio}")
+        check_integers(owner, self, {"frequency_count": 2})
         if self.frequency_max <= self.frequency_min:
             raise ParameterError(f"{owner}: `frequency_max`={self.frequency_max} Hz must "
                                  f"exceed `frequency_min`={self.frequency_min} Hz")
-        if self.dt > 5e-3:
-            raise ParameterError(f"{owner}: `dt`={self.dt} s is too coarse for the ISO 2631-1 "
-                                 "Wk weighting (sample rate >= 200 Hz): use dt <= 0.005 s")
         if self.transient_duration <= max(self.step_time, self.bump_start):
             raise ParameterError(f"{owner}: `transient_duration`={self.transient_duration} s "
                                  "must outlast the step and the start of the bump")
         if not isinstance(self.hysteresis, HysteresisSettings):
             raise ParameterError(f"{owner}: `hysteresis` must be a HysteresisSettings")
-
-    def ride_settings(self) -> ride.RideSettings:
-        """The ISO-road part as ``RideSettings``, for ``ride.iso_road``."""
-        return ride.RideSettings(road_class=self.road_class, speeds=self.speeds,
-                                 seeds=self.seeds, duration=self.duration, dt=self.dt)
 
 
 # --- cars and laws ------------------------------------------------------------------------------
@@ -696,7 +709,7 @@ def _check_vehicle(owner: str, car):
 
 
 @dataclass(frozen=True)
-class CarCompareSettings:
+class CarCompareSettings(_SharedSettings):
     """Settings of the law comparison on half and full cars (SI units).
 
     cars : tuple - half or full car parameter sets, by name (e.g. "ikenaga2000_half",
@@ -763,30 +776,7 @@ class CarCompareSettings:
                 raise ParameterError(f"{owner}: `laws`={laws!r} names a law twice; name each "
                                      "once")
             object.__setattr__(self, "laws", tuple(k for k in LAW_KEYS if k in laws))
-        if not isinstance(self.seed_range_row, bool):
-            raise ParameterError(f"{owner}: `seed_range_row`={self.seed_range_row!r} must be "
-                                 "True or False")
-        iso8608.check_road_class(owner, self.road_class)
-        object.__setattr__(self, "speeds", ride._speeds(owner, self.speeds))
-        kmh = [round(v / KMH) for v in self.speeds]
-        if len(set(kmh)) != len(kmh):
-            raise ParameterError(f"{owner}: `speeds` must differ by at least 1 km/h (they name "
-                                 f"the rows), got {[round(v / KMH, 2) for v in self.speeds]}")
-        check_numbers(owner, self, {
-            "soft_ratio": ("positive", "-"), "firm_ratio": ("positive", "-"),
-            "active_force_ratio": ("positive", "-"), "duration": ("positive", "s"),
-            "transient_duration": ("positive", "s"),
-            "bump_height": ("finite", "m"), "bump_length": ("positive", "m"),
-            "bump_speed": ("positive", "m/s"), "bump_start": ("non_negative", "s"),
-            "dt": ("positive", "s")})
-        check_integers(owner, self, {"seeds": 1})
-        if not self.soft_ratio < 1.0 < self.firm_ratio:
-            raise ParameterError(
-                f"{owner}: need `soft_ratio` < 1 < `firm_ratio` (the semi-active range around "
-                f"the passive damper), got {self.soft_ratio} and {self.firm_ratio}")
-        if self.dt > 5e-3:
-            raise ParameterError(f"{owner}: `dt`={self.dt} s is too coarse for the ISO 2631-1 "
-                                 "Wk weighting (sample rate >= 200 Hz): use dt <= 0.005 s")
+        self._check_shared(owner)
         if self.warm_up is not None:
             check_numbers(owner, self, {"warm_up": ("non_negative", "s")})
         if isinstance(self.coherence, str):
@@ -802,11 +792,6 @@ class CarCompareSettings:
                     "gamma^2 in [0, 1] (1 identical tracks, 0 independent ones) or a function "
                     "of the spatial frequency [cycles/m]; give e.g. 'isotropic'")
             object.__setattr__(self, "coherence", value)
-
-    def ride_settings(self) -> ride.RideSettings:
-        """The ISO-road part as ``RideSettings``, for ``ride.iso_road``."""
-        return ride.RideSettings(road_class=self.road_class, speeds=self.speeds,
-                                 seeds=self.seeds, duration=self.duration, dt=self.dt)
 
 
 @dataclass(frozen=True)
