@@ -1,9 +1,10 @@
 """The compiled code is keyed on everything it compiles: an edit of a law, of the hydraulic
 table lookup the kernel inlines from another file, or of the summary table is seen by the
 next process (on a copy of the package, with its own cache directory); a kernel is compiled
-by a worker process and run from the cache; and a kernel loaded from the cache gives the bits
-of a process that compiled it itself (sweeps promise the same bits in-process and on a
-cluster, whose workers load cached kernels)."""
+by a worker process and run from the cache; a second copy of the same source (a fresh clone
+or install) loads the kernels the first compiled; and a kernel loaded from the cache gives
+the bits of a process that compiled it itself (sweeps promise the same bits in-process and
+on a cluster, whose workers load cached kernels)."""
 
 import json
 import pathlib
@@ -24,6 +25,9 @@ import semiactive as sa
 import semiactive.engine.build
 from semiactive.simulate import compile_ahead
 semiactive.engine.build.COMPILE_IN_WORKER = sys.argv[1:] != ["here"]
+submitted = []  # the compilations handed to a worker process
+_submit = semiactive.engine.build._submit
+semiactive.engine.build._submit = lambda *a: submitted.append(a) or _submit(*a)
 car = sa.parameter_set("goszczak2020")
 road = sa.roads.Chirp(end_frequency=1.5)
 if sys.argv[1:] == ["ahead"]:  # both kernels compiled at once by two workers, nothing run
@@ -47,6 +51,7 @@ print(json.dumps({
     "wheel_summary": float(seed.summary["wheel_acceleration_rms"][0])
     if "wheel_acceleration_rms" in seed.summary else None,
     "ahead_left": len(semiactive.engine.build._AHEAD),
+    "submitted": len(submitted),
     "compiled_here": sum(sum(module.run_batch.stats.cache_misses.values())
                          for name, module in list(sys.modules.items())
                          if name.startswith("semiactive._generated."))}))
@@ -76,11 +81,20 @@ def test_every_edit_is_seen_by_the_next_run(tmp_path):
     assert before["package"].startswith(str(root))
     assert before["wheel_summary"] is None
     assert before["compiled_here"] == 0  # compiled by a worker, run from the cache
+    assert before["submitted"] == 2
     again = _run(root, cache)  # warm cache: the same numbers, every bit of every metric
-    assert again == before
+    assert again == {**before, "submitted": 0}
+    # a fresh clone or install of the same source elsewhere: the same cache directory (keyed
+    # on the source, not on where it lies), and its kernels load without compiling
+    clone = tmp_path / "clone"
+    shutil.copytree(copy, clone / "semiactive",
+                    ignore=shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc"))
+    fresh = _run(clone, cache)
+    assert fresh["package"].startswith(str(clone))
+    assert fresh == {**before, "package": fresh["package"], "submitted": 0}
     here = _run(root, tmp_path / "cache-here", "here")  # compiled in the running process
     assert here["compiled_here"] == 2
-    assert {**here, "compiled_here": 0} == before
+    assert {**here, "compiled_here": 0} == {**before, "submitted": 0}
     ahead = _run(root, tmp_path / "cache-ahead", "ahead")  # compiled ahead, then waited for
     assert ahead == before  # every bit, nothing compiled here, no compilation left waiting
 
