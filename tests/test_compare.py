@@ -278,6 +278,22 @@ def test_both_solutions_hold_with_continuous_time_switching_at_7_5_hz(car):
     assert ref_offset.mean_deflection == pytest.approx(offset.mean_deflection, rel=0.02)
 
 
+def test_a_probe_runs_its_starts_as_one_batch_each_with_the_bits_of_its_own_run(car):
+    settings = hy.HysteresisSettings(dt=5e-4, measure_periods=5, probe_periods=40,
+                                     random_starts=1, reference=False)
+    up, down = _run(car, 7.5, None, 60), _run(car, 7.4, None, 60)
+    probe = hy.probe_starts(car, SEED["damper"], SEED["law"], 7.5, up, down, settings)
+    assert len(probe.starts) == 8
+    for start in probe.starts:
+        alone = hy.periodic_run(car, SEED["damper"], SEED["law"], 7.5, settings.amplitude,
+                                start.initial_state, settings.probe_periods,
+                                settings.measure_periods, settings.dt, settings.offset_tolerance)
+        assert alone.gains == start.solution.gains and alone.branch == start.solution.branch
+        assert alone.mean_deflection == start.solution.mean_deflection
+        for field in ("end_state", "half_period_state", "deflection", "period_means"):
+            np.testing.assert_array_equal(getattr(alone, field), getattr(start.solution, field))
+
+
 def test_hysteresis_study_verdicts_follow_its_runs():
     settings = hy.HysteresisSettings(
         frequency_low=7.3, frequency_high=7.7, frequency_step=0.1, dt=5e-4, first_periods=300,

@@ -234,6 +234,47 @@ def test_starting_on_the_road_has_no_start_up_force(car):
                     initial_state="rest")
 
 
+STARTS = np.array([[0.01, 0.0, 0.0, 0.0], [0.0, 0.1, 0.002, 0.0], [0.0, 0.0, 0.0, -0.2]])
+
+
+@pytest.mark.parametrize("method", ["fast", "reference"])
+def test_an_array_of_initial_states_is_a_batch_of_cases(car, method):
+    """Three starts and two firm levels as a (2, 3) grid in one run: each case has the bits of
+    its own run, and the starts are its coordinates."""
+    c_max = np.array([[2000.0], [2400.0]])
+    options = dict(duration=0.3 if method == "reference" else 2.0, method=method,
+                   signals=["body_displacement", "wheel_velocity"])
+    grid = sa.simulate(car, sa.dampers.TwoState(c_min=22.0, c_max=c_max),
+                       sa.control.SignSwitching(), sa.roads.Chirp(), initial_state=STARTS,
+                       **options)
+    assert grid.batch_shape == (2, 3)
+    np.testing.assert_array_equal(grid.coords["initial_state.body_velocity"],
+                                  np.tile(STARTS[:, 1], 2))
+    np.testing.assert_array_equal(grid.coords["damper.c_max"], np.repeat(c_max[:, 0], 3))
+    for i in range(2):
+        for j, start in enumerate(STARTS):
+            one = sa.simulate(car, sa.dampers.TwoState(c_min=22.0, c_max=c_max[i, 0]),
+                              sa.control.SignSwitching(), sa.roads.Chirp(),
+                              initial_state=start, **options)
+            case = 3 * i + j
+            assert grid["body_displacement"][case, 0] == start[0]
+            np.testing.assert_array_equal(grid["wheel_velocity"][case], one["wheel_velocity"][0])
+            for key, values in one.summary.items():
+                assert grid.summary[key][case] == values[0], key
+
+
+def test_initial_states_of_a_wrong_shape_are_refused(car):
+    run = dict(car=car, damper=sa.dampers.TwoState(c_min=22.0, c_max=[2000.0, 2400.0, 2800.0]),
+               controller=sa.control.SignSwitching(), road=sa.roads.Chirp(), duration=0.1)
+    with pytest.raises(sa.ParameterError,
+                       match=r"`initial_state`=an array of shape \(3, 5\) must .*\(\.\.\., 4\)"):
+        sa.simulate(**run, initial_state=np.zeros((3, 5)))
+    with pytest.raises(sa.ParameterError, match="`initial_state.body_displacement` \\(2,\\)"):
+        sa.simulate(**run, initial_state=np.zeros((2, 4)))
+    with pytest.raises(sa.ParameterError, match="`initial_state`.*must be finite"):
+        sa.simulate(**run, initial_state=np.full((3, 4), np.nan))
+
+
 def test_one_case_of_a_batch_is_a_result_of_its_own(car):
     batch = sa.simulate(car, sa.dampers.TwoState(c_min=22.0, c_max=[2000.0, 2400.0]),
                         sa.control.SignSwitching(), sa.roads.Chirp(),

@@ -49,9 +49,12 @@ def simulate(car: QuarterCar, damper: Damper, controller: Controller, road: Road
     integrator : str - "auto", "exact" (exact discretisation with a piecewise-constant
         coefficient) or "rk4" (classical Runge-Kutta, any damper)
     initial_state : array_like, "road" or None - [body displacement, body velocity, wheel
-        displacement, wheel velocity] at t = 0, from static equilibrium; None starts at rest;
-        "road" starts the car riding rigidly on the road (both masses at the road's height and
-        velocity at t = 0, springs at their static deflection) [m, m/s, m, m/s]
+        displacement, wheel velocity] at t = 0, from static equilibrium, or an array of such
+        states (shape (..., 4)), one per case like any array parameter (its leading shape
+        broadcasts with theirs; ``result.coords`` then holds ``initial_state.<entry>``,
+        ``engine.batch.INITIAL_STATE_FIELDS``); None starts at rest; "road" starts the car
+        riding rigidly on the road (both masses at the road's height and velocity at t = 0,
+        springs at their static deflection) [m, m/s, m, m/s]
     comfort_weighting : str or None - ISO 2631-1 weighting ("Wk", "Wd", "Wf") of the body
         acceleration for the streamed comfort metrics a_w and VDV in the summary; None leaves
         them out (they need dt <= 5 ms for Wk and Wd) [-]

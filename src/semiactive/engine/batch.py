@@ -126,12 +126,14 @@ def unique_rows(columns):
     return ordered[starts], inverse
 
 
-def broadcast(components: dict) -> Batch:
-    """Broadcast the array fields of ``components`` ({prefix: component}) into cases."""
+def broadcast(components: dict, extra: dict | None = None) -> Batch:
+    """Broadcast the array fields of ``components`` ({prefix: component}) and the ``extra``
+    per-case arrays ({"name.field": array}, such as ``initial_state_columns``) into cases."""
     arrays = {}
     for prefix, component in components.items():
         for field in component.batch_fields:
             arrays[f"{prefix}.{field}"] = np.asarray(getattr(component, field))
+    arrays.update(extra or {})
     shape = broadcast_shape("simulate", "the array parameters of the components",
                             {k: a.shape for k, a in arrays.items()})
     values = {k: np.broadcast_to(a, shape).reshape(-1) for k, a in arrays.items()}
@@ -494,25 +496,55 @@ def summary_metrics(summary, weighting):
     return keys
 
 
+INITIAL_STATE_FIELDS = ("body_displacement", "body_velocity", "wheel_displacement",
+                        "wheel_velocity")
+"""The entries of an initial state [m, m/s, m, m/s]; an array of states sweeps them as the
+batch fields ``initial_state.<entry>``."""
+
+
+def _states(initial_state) -> np.ndarray:
+    """``initial_state`` as a checked float array of shape (..., 4)."""
+    try:
+        shape = np.shape(initial_state)
+    except ValueError:  # a ragged sequence
+        shape = None
+    if isinstance(initial_state, str) or not shape or shape[-1] != 4:
+        given = (f"an array of shape {shape}" if shape and len(shape) > 1
+                 else repr(initial_state))
+        raise ParameterError(
+            f"simulate: `initial_state`={given} must be 4 finite numbers "
+            "[body displacement m, body velocity m/s, wheel displacement m, wheel velocity m/s],"
+            " an array of such states (shape (..., 4): one per case, broadcast with the array "
+            'parameters as they broadcast with each other) or "road"')
+    return np.asarray(check_number("simulate", "initial_state", initial_state, kind="state"))
+
+
+def initial_state_columns(initial_state) -> dict:
+    """The batch fields an array of initial states (shape (..., 4), ``...`` not empty) adds:
+    {"initial_state.<entry>": (...) array}; none for None, "road" or a single state."""
+    if initial_state is None or (isinstance(initial_state, str) and initial_state == "road"):
+        return {}
+    states = _states(initial_state)
+    return ({} if states.ndim == 1 else
+            {f"initial_state.{entry}": states[..., j]
+             for j, entry in enumerate(INITIAL_STATE_FIELDS)})
+
+
 def initial_states(initial_state, batch, road):
-    """Initial state of every case (n_cases, 4): at rest, given, or riding on the road."""
+    """Initial state of every case (n_cases, 4): at rest, given (one state for every case, or
+    one per case as ``initial_state_columns`` put them in the batch), or riding on the
+    road."""
     if isinstance(initial_state, str) and initial_state == "road":
         variants, road_of_case = batch.distinct({"road": road})
         start = np.array([[v.displacement(0.0), v.velocity(0.0)] for (v,) in variants])
         return np.ascontiguousarray(start[road_of_case][:, [0, 1, 0, 1]])
     if initial_state is None:
         return np.zeros((batch.size, 4))
-    try:
-        shape = np.shape(initial_state)
-    except ValueError:  # a ragged sequence
-        shape = None
-    if shape != (4,):
-        raise ParameterError(
-            f"simulate: `initial_state`={initial_state!r} must be 4 finite numbers "
-            "[body displacement m, body velocity m/s, wheel displacement m, wheel velocity m/s] "
-            'or "road"')
-    state0 = check_number("simulate", "initial_state", initial_state, kind="state")
-    return np.tile(state0, (batch.size, 1))
+    states = _states(initial_state)
+    if states.ndim == 1:
+        return np.tile(states, (batch.size, 1))
+    return np.ascontiguousarray(np.column_stack([batch.values[f"initial_state.{entry}"]
+                                                 for entry in INITIAL_STATE_FIELDS]))
 
 
 def comfort_filter(weighting, dt):
@@ -558,7 +590,7 @@ def plan(car, damper, controller, road, *, duration, dt, signals, integrator, in
     keep = kept_signals(signals)
     metrics_kept = summary_metrics(summary, comfort_weighting)
     components = {"car": car, "damper": damper, "controller": controller, "road": road}
-    batch = broadcast(components)
+    batch = broadcast(components, initial_state_columns(initial_state))
     car_values = batch.columns([getattr(car, f) for f in CAR_FIELDS])
     integrator_code = choose_integrator(integrator, damper)
     coefficients = batch.columns(damper.coefficient_range())

@@ -237,27 +237,43 @@ def periodic_run(car: QuarterCar, damper, law, frequency: float, amplitude: floa
     None (rest) [m, m/s, m, m/s]; periods, measure_periods : int [-]; dt : target step [s];
     offset_tolerance : see ``branch_of`` [-]; method : "fast" or "reference" (event location)
     """
+    return periodic_runs(car, damper, law, frequency, amplitude,
+                         np.zeros((1, 4)) if initial_state is None
+                         else np.reshape(initial_state, (1, 4)),
+                         periods, measure_periods, dt, offset_tolerance, method)[0]
+
+
+def periodic_runs(car: QuarterCar, damper, law, frequency: float, amplitude: float,
+                  initial_states, periods: int, measure_periods: int, dt: float,
+                  offset_tolerance: float = 0.2, method: str = "fast") -> list:
+    """``periodic_run`` from each of the ``initial_states`` (k, 4) [m, m/s, m, m/s], as one
+    batch of k cases (each case the bits of its own run): k PeriodicSolution."""
     steps = steps_per_period(frequency, dt)
     step = 1.0 / (frequency * steps)
     result = simulate(car, damper, law, roads.Sine(amplitude, frequency),
-                      duration=periods * steps * step, dt=step, initial_state=initial_state,
+                      duration=periods * steps * step, dt=step, initial_state=initial_states,
                       signals=["road_displacement", *freq.OUTPUTS, *STATE_SIGNALS],
                       comfort_weighting=None, method=method)
+    n = result.n_cases
     settle = (periods - measure_periods) / frequency - 0.5 * step
     gains, _ = freq.steady_state_gains(result.time, result["road_displacement"],
                                        {name: result[name] for name in freq.OUTPUTS},
-                                       [frequency], settle)
-    mean = float(freq.steady_state_mean(result.time, result["suspension_deflection"],
-                                        [frequency], settle)[0])
-    deflection = result["suspension_deflection"][0]
-    last, previous = deflection[-steps:], deflection[-2 * steps:-steps]
-    state = np.array([result[name][0] for name in STATE_SIGNALS])
-    return PeriodicSolution(
-        float(frequency), {k: float(v[0]) for k, v in gains.items()}, mean,
-        float(np.max(np.abs(last - previous)) / max(np.ptp(last), 1e-300)),
-        branch_of(mean, amplitude, offset_tolerance), state[:, -1].copy(),
-        state[:, -1 - steps // 2].copy(), last.copy(),
-        deflection[1:].reshape(periods, steps).mean(axis=1), method)
+                                       [frequency] * n, settle)
+    means = freq.steady_state_mean(result.time, result["suspension_deflection"],
+                                   [frequency] * n, settle)
+    solutions = []
+    for i in range(n):
+        deflection = result["suspension_deflection"][i]
+        last, previous = deflection[-steps:], deflection[-2 * steps:-steps]
+        state = np.array([result[name][i] for name in STATE_SIGNALS])
+        mean = float(means[i])
+        solutions.append(PeriodicSolution(
+            float(frequency), {k: float(v[i]) for k, v in gains.items()}, mean,
+            float(np.max(np.abs(last - previous)) / max(np.ptp(last), 1e-300)),
+            branch_of(mean, amplitude, offset_tolerance), state[:, -1].copy(),
+            state[:, -1 - steps // 2].copy(), last.copy(),
+            deflection[1:].reshape(periods, steps).mean(axis=1), method))
+    return solutions
 
 
 @dataclass(frozen=True)
@@ -425,9 +441,11 @@ def probe_starts(car, damper, law, frequency, up: PeriodicSolution, down: Period
               ("up-sweep solution x 2", 2.0 * up.end_state),
               ("down-sweep solution x 0.5", 0.5 * down.end_state)]
     states += [(f"random {i + 1}", rng.uniform(-scale, scale)) for i in range(s.random_starts)]
-    starts = tuple(ProbeStart(label, np.asarray(state, float), periodic_run(
-        car, damper, law, frequency, s.amplitude, state, s.probe_periods, s.measure_periods,
-        s.dt, s.offset_tolerance)) for label, state in states)
+    initial = np.array([state for _, state in states], dtype=float)
+    solutions = periodic_runs(car, damper, law, frequency, s.amplitude, initial,
+                              s.probe_periods, s.measure_periods, s.dt, s.offset_tolerance)
+    starts = tuple(ProbeStart(label, state, solution)
+                   for (label, _), state, solution in zip(states, initial, solutions))
     return Probe(float(frequency), starts, {})
 
 
