@@ -129,13 +129,16 @@ def components(kind: str | None = None) -> list[Component]:
 
 def _car_parameters(car, prefix="", owner="") -> list[Parameter]:
     """The fields of ``car`` (a quarter car, a half or full car's body or one of its corners)
-    as parameters, named ``prefix + field``; ``owner`` ("its front corner's") leads each
-    meaning."""
+    as parameters, named ``prefix + field``; ``owner`` ("front corner: ") leads each meaning;
+    the corners of a half or full car are left out (their own fields are listed apart)."""
     documented = documented_fields(type(car))
-    return [Parameter(prefix + f.name, getattr(car, f.name),
-                      documented.get(f.name, ("", ""))[0],
-                      owner + documented.get(f.name, ("", ""))[1])
-            for f in dataclasses.fields(car) if not isinstance(getattr(car, f.name), Corner)]
+    parameters = []
+    for f in dataclasses.fields(car):
+        if not isinstance(getattr(car, f.name), Corner):
+            unit, meaning = documented.get(f.name, ("", ""))
+            parameters.append(Parameter(prefix + f.name, getattr(car, f.name), unit,
+                                        owner + meaning))
+    return parameters
 
 
 def _quarter_car_parameters(chosen: ParameterSet) -> tuple[Parameter, ...]:
