@@ -52,7 +52,7 @@ print(json.dumps({
     if "wheel_acceleration_rms" in seed.summary else None,
     "ahead_left": len(semiactive.engine.build._AHEAD),
     "submitted": len(submitted),
-    "compiled_here": sum(sum(module.run_batch.stats.cache_misses.values())
+    "compiled_here": sum(sum(module.run_block.stats.cache_misses.values())
                          for name, module in list(sys.modules.items())
                          if name.startswith("semiactive._generated."))}))
 """

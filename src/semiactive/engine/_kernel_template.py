@@ -8,10 +8,10 @@ it: the defaults below only make it valid Python.
 Cases run in blocks of ``BLOCK`` lanes advanced in lockstep (structure of arrays): the time
 loop is outside, and each phase of a step is one loop over the lanes with no branch that
 differs between lanes, which the compiler turns into vector instructions. Blocks run in
-parallel (``prange``); lanes that fill a block repeat one of its cases and are not written,
-so every lane runs the same instructions and no result depends on the block size or the
-number of threads. The cases of a block share one damper table (``fast.lane_cases``), so that
-no array view is made inside the lane loops. Per step:
+parallel threads (``build.BatchKernel``); lanes that fill a block repeat one of its cases
+and are not written, so every lane runs the same instructions and no result depends on the
+block size or the number of threads. The cases of a block share one damper table
+(``fast.lane_cases``), so that no array view is made inside the lane loops. Per step:
 
 - at a control sample (every ``period_steps`` steps, the same step for every lane) the
   sensing fills each lane's measurement tuple, the law gives its demand (an on-off law through
@@ -275,12 +275,38 @@ def _next_stage(WS, l, step, ax, ay):
     WS[R_K_STATE + 3, l] = WS[R_VY, l] + step * ay
 
 
-@numba.njit(cache=True, fastmath={"contract"}, error_model="numpy")
+@numba.njit(cache=True, nogil=True, fastmath={"contract"}, error_model="numpy")
 def run_block(b, car, law_parameters, control, timing, sensing, damper_parameters, tables,
               table_of_case, levels, time_constant, maps, road_z, road_v, road_of_case,
               initial_state, keep, histories, summary, flags, sos, static_load, dt, warm_steps,
               lane_case, lane_writes):
-    """Advance the cases of block ``b`` of the batch; arguments as ``run_batch``."""
+    """Advance the cases of block ``b`` (the lanes ``b * BLOCK`` to ``(b + 1) * BLOCK - 1``
+    of ``lane_case``) over ``road_z.shape[1] - 1`` steps of ``dt`` [s]. ``build.BatchKernel``
+    runs every block of a batch, on several threads: this function releases the GIL.
+
+    car : (n, 5) m1 [kg], m2 [kg], k1 [N/m], k2 [N/m], c2 [N s/m]
+    law_parameters : (n, n_p) the law's parameter vector per case
+    control : (n, 2) hysteresis [switching unit] and largest demand change per sample [-]
+    timing : (2,) int - control period and delay, in steps
+    sensing : (n_sensing,) the ``Sensing.vector`` of the controller
+    damper_parameters : (n, n_q) the damper's vector per case; tables : (n_tables, r, c) its
+        tables, table_of_case : (n,) int
+    levels : (n, 2) the damper's realised value at demand 0 and 1 (law units)
+    time_constant : (n,) lag of the actuator state behind its target [s] (0 = instant)
+    maps : (n, 2, 32) exact maps Phi | G, row-major, for the actuator at target(0) and
+        target(1) (EXACT only)
+    road_z, road_v : (n_roads, n_steps + 1) road samples [m], [m/s]; road_of_case : (n,) int
+    initial_state : (n, 4) [m, m/s, m, m/s]
+    keep : (n_keep,) signal indices to record into histories (n_keep, n, n_steps + 1)
+    summary : (n, n_metrics) output: the kernel's streamed metrics, in its order, over the
+        samples k >= warm_steps
+    flags : (n, N_FLAGS) output: counts of samples in trouble (over the whole run)
+    sos : (4, 6) comfort weighting filter at 1/dt; static_load : (n,) (m1 + m2) g [N]
+    warm_steps : int - the first samples, left out of the summary (the warm-up / dt) [-]
+    lane_case : (n_blocks * BLOCK,) int - the case of each lane, blocks one after the other,
+        every block's cases sharing one table; lane_writes : (n_blocks * BLOCK,) bool - the
+        lane that writes its case's outputs (the others repeat a case to fill a block)
+    """
     n_samples = road_z.shape[1]
     n_summary = n_samples - warm_steps  # the samples the summary covers
     n_keep = keep.shape[0]
@@ -440,42 +466,3 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
         summary[i, 0] = math.sqrt(WS[R_ACC, l] / n_summary)
         # </finish>
         flags[i, FLAG_OUT_OF_RANGE] = int(WS[R_OUT, l])
-
-
-@numba.njit(parallel=True, cache=True)
-def run_batch(car, law_parameters, control, timing, sensing, damper_parameters, tables,
-              table_of_case, levels, time_constant, maps, road_z, road_v, road_of_case,
-              initial_state, keep, histories, summary, flags, sos, static_load, dt, warm_steps,
-              lane_case, lane_writes):
-    """Advance every case of the batch over ``road_z.shape[1] - 1`` steps of ``dt`` [s].
-
-    car : (n, 5) m1 [kg], m2 [kg], k1 [N/m], k2 [N/m], c2 [N s/m]
-    law_parameters : (n, n_p) the law's parameter vector per case
-    control : (n, 2) hysteresis [switching unit] and largest demand change per sample [-]
-    timing : (2,) int - control period and delay, in steps
-    sensing : (n_sensing,) the ``Sensing.vector`` of the controller
-    damper_parameters : (n, n_q) the damper's vector per case; tables : (n_tables, r, c) its
-        tables, table_of_case : (n,) int
-    levels : (n, 2) the damper's realised value at demand 0 and 1 (law units)
-    time_constant : (n,) lag of the actuator state behind its target [s] (0 = instant)
-    maps : (n, 2, 32) exact maps Phi | G, row-major, for the actuator at target(0) and
-        target(1) (EXACT only)
-    road_z, road_v : (n_roads, n_steps + 1) road samples [m], [m/s]; road_of_case : (n,) int
-    initial_state : (n, 4) [m, m/s, m, m/s]
-    keep : (n_keep,) signal indices to record into histories (n_keep, n, n_steps + 1)
-    summary : (n, n_metrics) output: the kernel's streamed metrics, in its order, over the
-        samples k >= warm_steps
-    flags : (n, N_FLAGS) output: counts of samples in trouble (over the whole run)
-    sos : (4, 6) comfort weighting filter at 1/dt; static_load : (n,) (m1 + m2) g [N]
-    warm_steps : int - the first samples, left out of the summary (the warm-up / dt) [-]
-    lane_case : (n_blocks * BLOCK,) int - the case of each lane, blocks one after the other,
-        every block's cases sharing one table; lane_writes : (n_blocks * BLOCK,) bool - the
-        lane that writes its case's outputs (the others repeat a case to fill a block)
-    """
-    n_blocks = lane_case.shape[0] // BLOCK
-    for b in numba.prange(n_blocks):  # one index type, as type inference gave it:
-        # the parallel lowering's own (unsigned) would compile run_block twice
-        run_block(np.int64(b), car, law_parameters, control, timing, sensing, damper_parameters,
-                  tables, table_of_case, levels, time_constant, maps, road_z, road_v, road_of_case,
-                  initial_state, keep, histories, summary, flags, sos, static_load, dt,
-                  warm_steps, lane_case, lane_writes)

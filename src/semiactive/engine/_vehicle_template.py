@@ -121,13 +121,40 @@ def _record(WS, l, tables, table_of, kinematics, seat_row, inverse_body, histori
     # </record>
 
 
-@numba.njit(cache=True, fastmath={"contract"}, error_model="numpy")
+@numba.njit(cache=True, nogil=True, fastmath={"contract"}, error_model="numpy")
 def run_block(b, inverse_body, kinematics, seat_row, car, law_parameters, control, timing,
               damper_parameters, tables, table_of, levels, time_constant, road_z, road_v,
               road_of, preview_of, preview_available, keep, histories, body_histories, summary,
               body_summary, flags, sos, sos_rotation, static_load, dt, warm_steps, lane_case,
               lane_writes):
-    """Advance the cases of block ``b`` of the batch; arguments as ``run_batch``."""
+    """Advance the cases of block ``b`` (the lanes ``b * BLOCK`` to ``(b + 1) * BLOCK - 1``
+    of ``lane_case``) over ``road_z.shape[1] - 1`` steps of ``dt`` [s]. ``build.BatchKernel``
+    runs every block of a batch, on several threads: this function releases the GIL.
+
+    inverse_body : (NB,) 1 / (sprung mass [kg], pitch inertia [kg m^2], roll inertia)
+    kinematics : (NC, NB) the body point above each corner per body coordinate [m/m, m/rad];
+        seat_row : (NB,) the same for the seat
+    car : (n, NC, 5) per corner: its equivalent quarter car's m1, and m2 [kg], k1, k2 [N/m],
+        c2 [N s/m]
+    law_parameters : (n, NC, n_p); control : (n, NC, 2) hysteresis and largest demand change
+        per sample; timing : (2,) int - control period and delay, in steps
+    damper_parameters : (n, NC, n_q); tables : (n_tables, r, c), table_of : (n, NC) int
+    levels : (n, NC, 2) the damper's realised value at demand 0 and 1; time_constant :
+        (n, NC) [s]
+    road_z, road_v : (n_roads, n_samples) road samples [m], [m/s]; road_of : (n, NC) int
+    preview_of : (n, NC) int - the row of road_v a corner's law previews (its road ahead, as
+        the front wheel met it); preview_available : (n, NC) 1 where it has a preview, else 0
+    keep : (n_keep,) signal indices; histories : (n_keep, n, NC, n_samples) output;
+        body_histories : (N_BODY_SIGNALS, n, n_samples) output when n_keep > 0
+    summary : (n, NC, n_metrics) output, the streamed metrics of every corner;
+        body_summary : (n, N_BODY_METRICS) output: seat acceleration RMS and peak [m/s^2],
+        pitch and roll acceleration RMS [rad/s^2], weighted seat acceleration RMS [m/s^2] and
+        VDV [m/s^1.75], weighted pitch and roll acceleration RMS [rad/s^2]
+    flags : (n, NC, N_FLAGS) output; sos : (4, 6) comfort weighting of the vertical
+        accelerations, sos_rotation : (4, 6) the rotational weighting, at 1/dt
+    static_load : (n, NC) static tyre load per corner [N]; warm_steps : the first samples left
+        out of the summary; lane_case, lane_writes : as the quarter car's kernel
+    """
     n_samples = road_z.shape[1]
     n_summary = n_samples - warm_steps
     n_keep = keep.shape[0]
@@ -268,45 +295,3 @@ def run_block(b, inverse_body, kinematics, seat_row, car, law_parameters, contro
         body_summary[i, 5] = (WS[B_SUMS + 5, l] * dt) ** 0.25
         body_summary[i, 6] = math.sqrt(WS[B_SUMS + 6, l] / n_summary)
         body_summary[i, 7] = math.sqrt(WS[B_SUMS + 7, l] / n_summary)
-
-
-@numba.njit(parallel=True, cache=True)
-def run_batch(inverse_body, kinematics, seat_row, car, law_parameters, control, timing,
-              damper_parameters, tables, table_of, levels, time_constant, road_z, road_v,
-              road_of, preview_of, preview_available, keep, histories, body_histories, summary,
-              body_summary, flags, sos, sos_rotation, static_load, dt, warm_steps, lane_case,
-              lane_writes):
-    """Advance every case of the batch over ``road_z.shape[1] - 1`` steps of ``dt`` [s].
-
-    inverse_body : (NB,) 1 / (sprung mass [kg], pitch inertia [kg m^2], roll inertia)
-    kinematics : (NC, NB) the body point above each corner per body coordinate [m/m, m/rad];
-        seat_row : (NB,) the same for the seat
-    car : (n, NC, 5) per corner: its equivalent quarter car's m1, and m2 [kg], k1, k2 [N/m],
-        c2 [N s/m]
-    law_parameters : (n, NC, n_p); control : (n, NC, 2) hysteresis and largest demand change
-        per sample; timing : (2,) int - control period and delay, in steps
-    damper_parameters : (n, NC, n_q); tables : (n_tables, r, c), table_of : (n, NC) int
-    levels : (n, NC, 2) the damper's realised value at demand 0 and 1; time_constant :
-        (n, NC) [s]
-    road_z, road_v : (n_roads, n_samples) road samples [m], [m/s]; road_of : (n, NC) int
-    preview_of : (n, NC) int - the row of road_v a corner's law previews (its road ahead, as
-        the front wheel met it); preview_available : (n, NC) 1 where it has a preview, else 0
-    keep : (n_keep,) signal indices; histories : (n_keep, n, NC, n_samples) output;
-        body_histories : (N_BODY_SIGNALS, n, n_samples) output when n_keep > 0
-    summary : (n, NC, n_metrics) output, the streamed metrics of every corner;
-        body_summary : (n, N_BODY_METRICS) output: seat acceleration RMS and peak [m/s^2],
-        pitch and roll acceleration RMS [rad/s^2], weighted seat acceleration RMS [m/s^2] and
-        VDV [m/s^1.75], weighted pitch and roll acceleration RMS [rad/s^2]
-    flags : (n, NC, N_FLAGS) output; sos : (4, 6) comfort weighting of the vertical
-        accelerations, sos_rotation : (4, 6) the rotational weighting, at 1/dt
-    static_load : (n, NC) static tyre load per corner [N]; warm_steps : the first samples left
-        out of the summary; lane_case, lane_writes : as the quarter car's kernel
-    """
-    n_blocks = lane_case.shape[0] // BLOCK
-    for b in numba.prange(n_blocks):  # one index type, as type inference gave it:
-        # the parallel lowering's own (unsigned) would compile run_block twice
-        run_block(np.int64(b), inverse_body, kinematics, seat_row, car, law_parameters, control,
-                  timing, damper_parameters, tables, table_of, levels, time_constant, road_z,
-                  road_v, road_of, preview_of, preview_available, keep, histories, body_histories,
-                  summary, body_summary, flags, sos, sos_rotation, static_load, dt, warm_steps,
-                  lane_case, lane_writes)

@@ -10,6 +10,9 @@ definition can never run stale machine code. Generated once per source version, 
 
 from __future__ import annotations
 
+import concurrent.futures
+import contextlib
+import dataclasses
 import functools
 import hashlib
 import importlib.util
@@ -23,6 +26,7 @@ import uuid
 
 import filelock
 import numba
+from numba.core.registry import cpu_target
 
 from .. import _compiled, _workers
 from . import vehicle_code
@@ -233,21 +237,71 @@ def _identifier(cls):
     return name
 
 
+@dataclasses.dataclass(frozen=True)
+class BatchKernel:
+    """A generated kernel module's compiled ``run_block`` (one block of ``block`` cases, the
+    GIL released) run over every block of a batch: ``kernel(*arguments)`` takes
+    ``run_block``'s arguments without the block index. ``numba.get_num_threads()`` threads
+    (set by ``numba.set_num_threads`` or ``NUMBA_NUM_THREADS``) share the blocks, thread t
+    running blocks t, t + T, t + 2 T, ...; each block writes only its own cases' outputs, so
+    no result depends on the number of threads.
+
+    A thread pool instead of a ``prange`` loop: the parallel loop's own compilation cost
+    about a third of each kernel's, and it ran no faster (docs/engine.md)."""
+
+    run_block: numba.core.registry.CPUDispatcher
+    block: int
+
+    def __call__(self, *arguments):
+        n_blocks = arguments[-2].shape[0] // self.block  # ``lane_case``, whole blocks
+        threads = max(1, min(numba.get_num_threads(), n_blocks))
+        shares = [range(t, n_blocks, threads) for t in range(threads)]
+        others = [_thread_pool().submit(self._run, share, arguments) for share in shares[1:]]
+        try:
+            self._run(shares[0], arguments)
+        finally:
+            concurrent.futures.wait(others)  # no thread left writing into the outputs
+        for future in others:
+            future.result()  # raises a thread's error
+
+    def _run(self, blocks, arguments):
+        for b in blocks:
+            self.run_block(b, *arguments)
+
+    def signature(self, arguments):
+        """The numba signature of ``run_block`` for the batch's ``arguments``."""
+        return (numba.int64,) + tuple(numba.typeof(argument) for argument in arguments)
+
+    @property
+    def module(self):
+        """The generated module of this kernel."""
+        return sys.modules[self.run_block.py_func.__module__]
+
+
+@functools.lru_cache(maxsize=1)
+def _thread_pool():
+    """The threads that run a batch's blocks beside the calling thread (one fewer than numba's
+    largest thread count), started at the first batch that uses them."""
+    return concurrent.futures.ThreadPoolExecutor(
+        max_workers=max(1, numba.config.NUMBA_NUM_THREADS - 1),
+        thread_name_prefix="semiactive-blocks")
+
+
 @functools.lru_cache(maxsize=None)
 def kernel(law_class, on_off, damper_class, integrator, metrics, n_p, n_q, block=BLOCK):
-    """The compiled ``run_batch`` of this (law class, on-off form, damper class, integrator,
-    streamed metrics (a tuple of summary keys), law and damper vector lengths, block size)."""
+    """The ``BatchKernel`` of this (law class, on-off form, damper class, integrator, streamed
+    metrics (a tuple of summary keys), law and damper vector lengths, block size)."""
     variant = hashlib.sha256(repr((integrator, metrics, n_p, n_q, block, CHUNK)).encode())
     name = "_".join(["kernel", _identifier(law_class), "onoff" if on_off else "continuous",
                      _identifier(damper_class), variant.hexdigest()[:12]])
     text = source(law_class, on_off, damper_class, integrator, metrics, n_p, n_q, block, name)
-    return _load(name, text).run_batch
+    return BatchKernel(_load(name, text).run_block, block)
 
 
 @functools.lru_cache(maxsize=None)
 def vehicle_kernel(law_class, on_off, damper_class, metrics, n_p, n_q, n_body, n_corners,
                    block=BLOCK):
-    """The compiled ``run_batch`` of a car with several corners (``_vehicle_template``) for
+    """The ``BatchKernel`` of a car with several corners (``_vehicle_template``) for
     this (law class, on-off form, damper class, streamed metrics, vector lengths, body
     coordinates, corners, block size)."""
     variant = hashlib.sha256(repr((metrics, n_p, n_q, n_body, n_corners, block,
@@ -256,7 +310,7 @@ def vehicle_kernel(law_class, on_off, damper_class, metrics, n_p, n_q, n_body, n
                      _identifier(damper_class), variant.hexdigest()[:12]])
     text = vehicle_source(law_class, on_off, damper_class, metrics, n_p, n_q, n_body,
                           n_corners, block, name)
-    return _load(name, text).run_batch
+    return BatchKernel(_load(name, text).run_block, block)
 
 
 def _load(name, text):
@@ -292,18 +346,18 @@ _AHEAD = {}
 
 
 def compiled(kernel, arguments):
-    """``kernel`` (a generated module's ``run_batch``) with its machine code for the types of
-    ``arguments`` loaded. A kernel not in the cache yet is compiled into the cache by a worker
+    """``kernel`` (a ``BatchKernel``) with its machine code for the types of ``arguments``
+    loaded. A kernel not in the cache yet is compiled into the cache by a worker
     process (``semiactive._workers``) and then loaded from there; a compilation that
     ``compile_ahead`` started is waited for. A kernel whose law or damper a fresh process
     cannot import by name (``IMPORTABLE`` false), or that the worker fails to compile,
     compiles here (its error, if any, raised here). One process at a time compiles a kernel
     (a file lock beside it): another process that needs it meanwhile (a test worker, a
     sweep's) waits and loads it from the cache."""
-    signature = _signature(arguments)
-    if signature in kernel.overloads:
+    signature = kernel.signature(arguments)
+    if signature in kernel.run_block.overloads:
         return kernel
-    future = _AHEAD.pop((kernel.py_func.__module__, signature), None)
+    future = _AHEAD.pop((kernel.module.__name__, signature), None)
     if future is None and _worker_compiles(kernel):
         future = _submit(kernel, signature)
     if future is not None:
@@ -311,8 +365,8 @@ def compiled(kernel, arguments):
             future.result()
         except Exception:  # compiled below, where its error is raised
             pass
-    with _lock(_module(kernel).__file__):
-        kernel.compile(signature)
+    with _lock(kernel.module.__file__), vectorising_optimisation():
+        kernel.run_block.compile(signature)
     return kernel
 
 
@@ -321,9 +375,9 @@ def compile_ahead(kernel, arguments):
     at once, unless it is loaded, cached, under way or compiled only here; ``compiled`` then
     waits for it. A study that knows its kernels before it runs them has them compiled in
     parallel, one per core, while it computes."""
-    signature = _signature(arguments)
-    key = (kernel.py_func.__module__, signature)
-    if (signature not in kernel.overloads and key not in _AHEAD
+    signature = kernel.signature(arguments)
+    key = (kernel.module.__name__, signature)
+    if (signature not in kernel.run_block.overloads and key not in _AHEAD
             and _worker_compiles(kernel)):
         future = _submit(kernel, signature)
         if future is not None:
@@ -331,21 +385,11 @@ def compile_ahead(kernel, arguments):
     return kernel
 
 
-def _signature(arguments):
-    """The numba signature of a kernel for its ``arguments``."""
-    return tuple(numba.typeof(argument) for argument in arguments)
-
-
-def _module(kernel):
-    """The generated module of ``kernel``."""
-    return sys.modules[kernel.py_func.__module__]
-
-
 def _worker_compiles(kernel) -> bool:
     """Whether a worker process is to compile ``kernel``: allowed, importable by name there,
     and not in the cache (numba's index of its cache files)."""
-    module = _module(kernel)
-    index = f"{pathlib.Path(module.__file__).stem}.run_batch-*.nbi"
+    module = kernel.module
+    index = f"{pathlib.Path(module.__file__).stem}.run_block-*.nbi"
     return (COMPILE_IN_WORKER and module.IMPORTABLE
             and not any(_compiled.CACHE_DIR.glob(f"*/{index}")))
 
@@ -354,7 +398,7 @@ def _submit(kernel, signature):
     """The future of ``kernel``'s compilation for ``signature`` in the worker pool, or None
     where no pool starts (a daemonic process, such as some cluster workers, may not start
     processes): the kernel then compiles in the running process."""
-    module = _module(kernel)
+    module = kernel.module
     return _workers.submit(_compile_in_worker, module.__name__, module.__file__,
                            str(_compiled.CACHE_DIR), signature)
 
@@ -365,9 +409,28 @@ def _lock(module_path):
 
 
 def _compile_in_worker(module_name, path, cache_directory, signature):
-    """In a worker process: compile the generated module's ``run_batch`` at ``path`` for
+    """In a worker process: compile the generated module's ``run_block`` at ``path`` for
     ``signature`` into ``cache_directory`` (or load it, when another process compiled it
     while this one waited for the lock)."""
-    with _lock(path):
-        _import_generated(module_name, pathlib.Path(path), cache_directory).run_batch.compile(
+    with _lock(path), vectorising_optimisation():
+        _import_generated(module_name, pathlib.Path(path), cache_directory).run_block.compile(
             signature)
+
+
+@contextlib.contextmanager
+def vectorising_optimisation():
+    """numba's "max" optimisation (``NUMBA_OPT=max``: its first pass, which inlines, run at
+    -O3 with loop vectorisation, before the full pass) for the compilations inside. That first
+    pass is what turns a kernel's lane loops into vector code: at numba's default level the
+    same ``run_block`` ran 2.4-2.7x slower, its lane loops scalar (docs/engine.md). numba reads
+    ``NUMBA_OPT`` once per process, into two settings of its code generator, which this sets
+    for the time of a kernel's compilation only (in a worker and in a process that compiles
+    one itself alike, so that both give the same machine code), leaving the user's own numba
+    functions at the level they chose."""
+    codegen = cpu_target.target_context.codegen()
+    saved = codegen._loopvect, codegen._opt_level
+    codegen._loopvect, codegen._opt_level = True, 3
+    try:
+        yield
+    finally:
+        codegen._loopvect, codegen._opt_level = saved
