@@ -115,10 +115,9 @@ def components(kind: str | None = None) -> list[Component]:
     if kind in (None, "parameter-sets"):
         for name in parameter_sets("all"):
             chosen = load(name)
-            parameters = (_vehicle_parameters(chosen) if isinstance(chosen, VehicleParameterSet)
-                          else _quarter_car_parameters(chosen))
-            source = chosen.reference + (f"; hydraulic damper: {chosen.hydraulic_source}"
-                                          if getattr(chosen, "hydraulic_source", "") else "")
+            parameters, source = (_vehicle_parameters(chosen)
+                                  if isinstance(chosen, VehicleParameterSet)
+                                  else _quarter_car_parameters(chosen))
             out.append(Component("parameter-sets", name, chosen.title, parameters, source))
     for each in _MODULES:
         if kind in (None, each):
@@ -141,8 +140,9 @@ def _car_parameters(car, prefix="", owner="") -> list[Parameter]:
     return parameters
 
 
-def _quarter_car_parameters(chosen: ParameterSet) -> tuple[Parameter, ...]:
-    """The quarter car of a parameter set, its damping levels and its hydraulic damper."""
+def _quarter_car_parameters(chosen: ParameterSet) -> tuple[tuple[Parameter, ...], str]:
+    """(parameters, source) of a quarter car's parameter set: its car, its damping levels and
+    its hydraulic damper, and the references of the car and of the hydraulic values."""
     parameters = _car_parameters(chosen.car)
     parameters.append(Parameter("damping", chosen.damping, "N s/m",
                                 "nominal passive damper coefficient"))
@@ -154,12 +154,15 @@ def _quarter_car_parameters(chosen: ParameterSet) -> tuple[Parameter, ...]:
         unit, meaning = hydraulic[field]
         parameters.append(Parameter(f"hydraulic.{field}", value, unit,
                                     f"its hydraulic damper's {meaning}"))
-    return tuple(parameters)
+    source = chosen.reference + (f"; hydraulic damper: {chosen.hydraulic_source}"
+                                 if chosen.hydraulic_source else "")
+    return tuple(parameters), source
 
 
-def _vehicle_parameters(chosen: VehicleParameterSet) -> tuple[Parameter, ...]:
-    """The body of a half or full car's parameter set, each of its corner types (front,
-    rear) and the nominal passive damping at each corner."""
+def _vehicle_parameters(chosen: VehicleParameterSet) -> tuple[tuple[Parameter, ...], str]:
+    """(parameters, source) of a half or full car's parameter set: its body, each of its
+    corner types (front, rear) and the nominal passive damping at each corner, and its
+    reference."""
     car = chosen.car
     parameters = _car_parameters(car)
     for side in ("front", "rear"):
@@ -170,7 +173,7 @@ def _vehicle_parameters(chosen: VehicleParameterSet) -> tuple[Parameter, ...]:
         parameters.append(Parameter(f"damping.{corner}", coefficient, "N s/m",
                                     "nominal passive damper coefficient of the "
                                     f"{corner.replace('_', ' ')} corner"))
-    return tuple(parameters)
+    return tuple(parameters), chosen.reference
 
 
 def _shown(value) -> str:

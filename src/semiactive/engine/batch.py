@@ -519,30 +519,36 @@ def _states(initial_state) -> np.ndarray:
     return np.asarray(check_number("simulate", "initial_state", initial_state, kind="state"))
 
 
-def initial_state_columns(initial_state) -> dict:
-    """The batch fields an array of initial states (shape (..., 4), ``...`` not empty) adds:
-    {"initial_state.<entry>": (...) array}; none for None, "road" or a single state."""
+def checked_start(initial_state):
+    """``initial_state`` checked once for ``initial_state_columns`` and ``initial_states``:
+    None (at rest), "road", or the states as a float array of shape (..., 4)."""
     if initial_state is None or (isinstance(initial_state, str) and initial_state == "road"):
+        return initial_state
+    return _states(initial_state)
+
+
+def initial_state_columns(start) -> dict:
+    """The batch fields an array of initial states (shape (..., 4), ``...`` not empty) adds:
+    {"initial_state.<entry>": (...) array}; none for None, "road" or a single state.
+    ``start`` is ``checked_start(initial_state)``."""
+    if start is None or isinstance(start, str) or start.ndim == 1:
         return {}
-    states = _states(initial_state)
-    return ({} if states.ndim == 1 else
-            {f"initial_state.{entry}": states[..., j]
-             for j, entry in enumerate(INITIAL_STATE_FIELDS)})
+    return {f"initial_state.{entry}": start[..., j]
+            for j, entry in enumerate(INITIAL_STATE_FIELDS)}
 
 
-def initial_states(initial_state, batch, road):
+def initial_states(start, batch, road):
     """Initial state of every case (n_cases, 4): at rest, given (one state for every case, or
     one per case as ``initial_state_columns`` put them in the batch), or riding on the
-    road."""
-    if isinstance(initial_state, str) and initial_state == "road":
+    road. ``start`` is ``checked_start(initial_state)``."""
+    if isinstance(start, str):  # "road"
         variants, road_of_case = batch.distinct({"road": road})
-        start = np.array([[v.displacement(0.0), v.velocity(0.0)] for (v,) in variants])
-        return np.ascontiguousarray(start[road_of_case][:, [0, 1, 0, 1]])
-    if initial_state is None:
+        state = np.array([[v.displacement(0.0), v.velocity(0.0)] for (v,) in variants])
+        return np.ascontiguousarray(state[road_of_case][:, [0, 1, 0, 1]])
+    if start is None:
         return np.zeros((batch.size, 4))
-    states = _states(initial_state)
-    if states.ndim == 1:
-        return np.tile(states, (batch.size, 1))
+    if start.ndim == 1:
+        return np.tile(start, (batch.size, 1))
     return np.ascontiguousarray(np.column_stack([batch.values[f"initial_state.{entry}"]
                                                  for entry in INITIAL_STATE_FIELDS]))
 
@@ -590,7 +596,8 @@ def plan(car, damper, controller, road, *, duration, dt, signals, integrator, in
     keep = kept_signals(signals)
     metrics_kept = summary_metrics(summary, comfort_weighting)
     components = {"car": car, "damper": damper, "controller": controller, "road": road}
-    batch = broadcast(components, initial_state_columns(initial_state))
+    start = checked_start(initial_state)
+    batch = broadcast(components, initial_state_columns(start))
     car_values = batch.columns([getattr(car, f) for f in CAR_FIELDS])
     integrator_code = choose_integrator(integrator, damper)
     coefficients = batch.columns(damper.coefficient_range())
@@ -619,7 +626,7 @@ def plan(car, damper, controller, road, *, duration, dt, signals, integrator, in
         sensing=controller.sensing.vector(period), damper_parameters=damper_parameters,
         tables=tables, table_of_case=table_of_case.astype(np.int64),
         levels=batch.columns(damper.levels()), time_constant=time_constant,
-        initial_state=initial_states(initial_state, batch, road), sos=sos,
+        initial_state=initial_states(start, batch, road), sos=sos,
         static_load=static_load, comfort_weighting=comfort_weighting,
         diagnostics=(control_diagnostics(controller, period_steps, delay_steps, time.size - 1,
                                          dt)
