@@ -92,6 +92,11 @@ def test_every_edit_is_seen_by_the_next_run(tmp_path):
     fresh = _run(clone, cache)
     assert fresh["package"].startswith(str(clone))
     assert fresh == {**before, "package": fresh["package"], "submitted": 0}
+    # a cache copied to another path: numba keys a kernel's cache files on the generated
+    # module's path, so it does not load the copied ones; workers compile them again, and the
+    # running process does not take them for cached and compile them all itself
+    shutil.copytree(cache, tmp_path / "cache-copied")
+    assert _run(root, tmp_path / "cache-copied") == before
     here = _run(root, tmp_path / "cache-here", "here")  # compiled in the running process
     assert here["compiled_here"] == 2
     assert {**here, "compiled_here": 0} == {**before, "submitted": 0}

@@ -26,6 +26,7 @@ import uuid
 
 import filelock
 import numba
+from numba.core.caching import _CacheLocator
 from numba.core.registry import cpu_target
 
 from .. import _compiled, _workers
@@ -387,11 +388,13 @@ def compile_ahead(kernel, arguments):
 
 def _worker_compiles(kernel) -> bool:
     """Whether a worker process is to compile ``kernel``: allowed, importable by name there,
-    and not in the cache (numba's index of its cache files)."""
+    and not in the cache (numba's index of its cache files, in the directory numba keeps them
+    in for the generated module's path: named after that path, so that the index of a cache
+    copied or moved from elsewhere, which numba does not load, does not count)."""
     module = kernel.module
     index = f"{pathlib.Path(module.__file__).stem}.run_block-*.nbi"
-    return (COMPILE_IN_WORKER and module.IMPORTABLE
-            and not any(_compiled.CACHE_DIR.glob(f"*/{index}")))
+    files = _compiled.CACHE_DIR / _CacheLocator.get_suitable_cache_subpath(module.__file__)
+    return COMPILE_IN_WORKER and module.IMPORTABLE and not any(files.glob(index))
 
 
 def _submit(kernel, signature):
