@@ -185,3 +185,36 @@ def test_a_road_class_that_is_not_a_dataclass_of_its_own_is_not_kept():
     time = np.arange(101) * 1e-3
     small, large = (fast.road_samples(Scaled(s), time)[0] for s in (1.0, 2.0))
     np.testing.assert_allclose(large, 2.0 * small, rtol=1e-15)
+
+
+FORKED = """
+import multiprocessing
+import numpy as np
+import semiactive as sa
+
+def run():
+    damper = sa.dampers.TwoState(c_min=22.0, c_max=np.linspace(1500.0, 3000.0, 64))
+    result = sa.simulate(sa.parameter_set("goszczak2020"), damper, sa.control.SignSwitching(),
+                         sa.roads.Chirp(), duration=1.0, dt=1e-3, signals=[])
+    return result.summary["body_acceleration_rms"].tolist()
+
+parent = run()  # 4 blocks: the thread pool has started
+with multiprocessing.get_context("fork").Pool(1) as pool:
+    child = pool.apply_async(run).get(timeout=120)
+print(child == parent)
+"""
+
+
+def test_a_forked_process_runs_its_blocks_on_threads_of_its_own():
+    """A fork copies the block threads' pool but not its threads: the child must start its
+    own, not wait for ever on the copy's (it did, before ``build._thread_pool`` was cleared
+    after a fork). The child's results are the parent's, bit for bit."""
+    import subprocess
+    import sys
+
+    if numba.get_num_threads() < 2:
+        pytest.skip("one thread: no pool is used")
+    completed = subprocess.run([sys.executable, "-c", FORKED], capture_output=True, text=True,
+                               timeout=600)
+    assert completed.returncode == 0, completed.stderr[-2000:]
+    assert completed.stdout.strip().splitlines()[-1] == "True"

@@ -282,10 +282,15 @@ class BatchKernel:
 @functools.lru_cache(maxsize=1)
 def _thread_pool():
     """The threads that run a batch's blocks beside the calling thread (one fewer than numba's
-    largest thread count), started at the first batch that uses them."""
+    largest thread count), started at the first batch that uses them. A process forked from
+    one that had them starts its own: a fork copies the pool but not its threads, and the
+    copy would wait for ever on threads it thinks idle."""
     return concurrent.futures.ThreadPoolExecutor(
         max_workers=max(1, numba.config.NUMBA_NUM_THREADS - 1),
         thread_name_prefix="semiactive-blocks")
+
+
+os.register_at_fork(after_in_child=_thread_pool.cache_clear)
 
 
 @functools.lru_cache(maxsize=None)
