@@ -27,6 +27,7 @@ import uuid
 import filelock
 import numba
 from numba.core.caching import _CacheLocator
+from numba.core.compiler_lock import global_compiler_lock
 from numba.core.registry import cpu_target
 
 from .. import _compiled, _workers
@@ -434,11 +435,14 @@ def vectorising_optimisation():
     ``NUMBA_OPT`` once per process, into two settings of its code generator, which this sets
     for the time of a kernel's compilation only (in a worker and in a process that compiles
     one itself alike, so that both give the same machine code), leaving the user's own numba
-    functions at the level they chose."""
-    codegen = cpu_target.target_context.codegen()
-    saved = codegen._loopvect, codegen._opt_level
-    codegen._loopvect, codegen._opt_level = True, 3
-    try:
-        yield
-    finally:
-        codegen._loopvect, codegen._opt_level = saved
+    functions at the level they chose. It holds numba's compiler lock throughout, so that a
+    compilation in another thread neither gets these settings nor restores numba's default in
+    the middle of a kernel's."""
+    with global_compiler_lock:
+        codegen = cpu_target.target_context.codegen()
+        saved = codegen._loopvect, codegen._opt_level
+        codegen._loopvect, codegen._opt_level = True, 3
+        try:
+            yield
+        finally:
+            codegen._loopvect, codegen._opt_level = saved
