@@ -46,6 +46,7 @@ class ADD(Controller):
     reads: ClassVar[tuple[str, ...]] = ("suspension_velocity", "body_acceleration")
     switching_unit: ClassVar[str] = "m^2/s^3"
     citation: ClassVar[str] = "Savaresi, Silani & Bittanti 2005, J. Dyn. Syst. Meas. Control 127(2)"
+    parameter_count: ClassVar[int] = 0
 
 
 @dataclass(frozen=True)
@@ -65,6 +66,7 @@ class SkyhookADD(Controller):
                                         "body_acceleration")
     switching_unit: ClassVar[str] = "m^2/s^3"
     citation: ClassVar[str] = "Savaresi & Spelta 2007, J. Dyn. Syst. Meas. Control 129(4)"
+    parameter_count: ClassVar[int] = 1
 
     def __post_init__(self):
         if self.crossover_frequency is not None:

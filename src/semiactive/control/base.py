@@ -7,6 +7,9 @@ A law is one frozen dataclass whose class carries its compiled rule:
   the firm setting (demand 1) where it is < 0 and the soft one (demand 0) where it is > 0;
 - ``demand(m, p) -> [0, 1]`` for a continuous law (0 = softest, 1 = firmest);
 - ``parameters(car)``: the vector ``p`` for one case (scalar fields, one ``QuarterCar``);
+- ``parameter_count``: the length of that vector, the same for every instance; a library law
+  (``LAWS``) declares it, so that its kernel is compiled once for the laws of its family
+  (``engine.build.law_family``); None, the default for a user's law, compiles one of its own;
 - ``reads``: the measurements it uses (listings, and the kernel computes the accelerations at
   a control sample only for a law that reads one; an empty tuple means it may read all);
 - ``locatable``: True when the reference solver may switch it in continuous time at the zeros
@@ -69,6 +72,7 @@ class Controller:
     citation: ClassVar[str] = ""
     active: ClassVar[bool] = False
     batch_fields: ClassVar[tuple[str, ...]] = ()
+    parameter_count: ClassVar[int | None] = None
 
     def __post_init__(self):
         name = type(self).__name__

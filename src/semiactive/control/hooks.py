@@ -91,6 +91,8 @@ class _GainLaw(Controller):
 
     gain: float | None = None
 
+    parameter_count: ClassVar[int] = 1
+
     def __post_init__(self):
         if self.gain is not None:
             object.__setattr__(self, "gain", check_number(
@@ -156,6 +158,7 @@ class HybridHook(_GainLaw):
     reads: ClassVar[tuple[str, ...]] = ("suspension_velocity", "body_velocity", "wheel_velocity")
     switching_unit: ClassVar[str] = "m^2/s^2"
     citation: ClassVar[str] = "Goncalves & Ahmadian 2003, Shock Vib. 10(1)"
+    parameter_count: ClassVar[int] = 2
 
     def __post_init__(self):
         object.__setattr__(self, "alpha", check_number(

@@ -123,6 +123,8 @@ class _LQR(Controller):
     force_weight : float - rho_u on the force squared [1/kg^2]
     """
 
+    parameter_count: ClassVar[int] = 4  # the state-feedback gains
+
     acceleration_weight: float = 1.0
     deflection_weight: float = 1.0e4
     tyre_weight: float = 1.0e6

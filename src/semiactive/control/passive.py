@@ -21,3 +21,4 @@ class Passive(Controller):
     Hydraulic with the bypass closed."""
 
     demand: ClassVar = staticmethod(_firm)
+    parameter_count: ClassVar[int] = 0

@@ -50,6 +50,7 @@ class SignSwitching(Controller):
     switching_unit: ClassVar[str] = "m^2/s"
     citation: ClassVar[str] = ("Goszczak et al. 2020, doi:10.21595/jve.2020.20578; "
                                "Rakheja & Sankar 1985, J. Vib. Acoust. Stress Reliab. Des. 107(4)")
+    parameter_count: ClassVar[int] = 0
 
 
 @numba.njit(inline="always")
@@ -78,6 +79,7 @@ class PowerDriven(Controller):
     reads: ClassVar[tuple[str, ...]] = ("suspension_deflection", "suspension_velocity")
     citation: ClassVar[str] = ("Alanoly & Sankar 1987, J. Mech. Trans. Autom. Des. 109(2); "
                                "Morselli & Zanasi 2008, Control Eng. Pract. 16(11)")
+    parameter_count: ClassVar[int] = 1
 
     def __post_init__(self):
         if self.stiffness is not None:

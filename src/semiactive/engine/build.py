@@ -1,6 +1,8 @@
-"""One compiled kernel per (law, damper) pair, generated from ``_kernel_template``.
+"""One compiled kernel per (law family, damper) pair, generated from ``_kernel_template``.
 
-The generated module binds the pair's compiled functions to the names the template calls and
+A law family (``law_family``) is the set of the library's laws one kernel holds, each case
+running its own by its index; a user's law is a family of one. The generated module binds the
+pair's compiled functions to the names the template calls and
 writes the signal and summary code from the tables of ``semiactive.signals``; it is written
 into the package's keyed cache directory (``semiactive._compiled``), so that its numba cache
 is keyed on the whole package source: an edit of a law, a damper, the hydraulics or a signal
@@ -26,12 +28,14 @@ import uuid
 
 import filelock
 import numba
+import numpy as np
 from numba.core.caching import _CacheLocator
 from numba.core.compiler_lock import global_compiler_lock
 from numba.core.registry import cpu_target
 
 from .. import _compiled, _workers
 from . import vehicle_code
+from ..control import LAWS
 from ..dampers import Damper
 from ..signals import SIGNAL_INDEX, SIGNALS, metric
 
@@ -69,26 +73,87 @@ def _import_line(cls, alias, key):
     return f"from semiactive.engine.build import REGISTRY as _REGISTRY\n{alias} = _REGISTRY[{key!r}]"
 
 
-def _header(law_class, on_off, damper_class, key):
-    law = f"{law_class.__module__}:{law_class.__qualname__}"
+def law_family(law_class, on_off) -> tuple:
+    """The laws whose rules one kernel holds, ``law_class`` among them: the library's laws
+    (``control.LAWS``) that declare their ``parameter_count`` and share ``law_class``'s form
+    (on-off, through the switching function, or continuous, through the demand), its need of
+    the accelerations (``reads_acceleration``) and its kind (semi-active or active). A law
+    outside the library is a family of one.
+
+    Why: every distinct kernel costs seconds of compilation, and `make paper` needed 13 of
+    them, one per (law, damper) pair it runs. Each lane of a family's kernel computes every
+    law of the family and keeps its own case's (selects, not branches, so the lane loops stay
+    vector code); the laws are a few operations each against the step's hundreds, the price of
+    compiling one kernel where there were several (docs/engine.md)."""
+    if law_class not in LAWS or law_class.parameter_count is None:
+        return (law_class,)
+    form = "switching" if on_off else "demand"
+
+    def kind(cls):
+        return reads_acceleration(cls), cls.active
+
+    return tuple(cls for cls in LAWS if getattr(cls, form) is not None
+                 and cls.parameter_count is not None and kind(cls) == kind(law_class))
+
+
+def law_vector(law_class, on_off, parameters):
+    """The law argument of ``law_class``'s kernel from the cases' law vectors ``parameters``
+    (..., n_p): as they are for a family of one; for a family (``law_family``), padded with
+    zeros to the family's longest vector and ended by the law's index in its family, which
+    picks each case's law in the kernel."""
+    family = law_family(law_class, on_off)
+    if len(family) == 1:
+        return parameters
+    count = law_class.parameter_count
+    if parameters.shape[-1] != max(count, 1):  # a library law breaking its own declaration
+        raise RuntimeError(f"{law_class.__name__}.parameters gives {parameters.shape[-1]} "
+                           f"values, its parameter_count says {count}")
+    width = max(cls.parameter_count for cls in family)
+    vector = np.zeros(parameters.shape[:-1] + (width + 1,))
+    vector[..., :count] = parameters[..., :count]
+    vector[..., width] = family.index(law_class)
+    return vector
+
+
+def _law_lines(family, on_off, key):
+    """The lines binding ``law_switching`` and ``law_demand`` to the rule of the family's
+    law: for a family of one its own functions; for several, a function that computes the
+    case's law by the index that ends its vector (``law_vector``)."""
+    if len(family) == 1:
+        return [*_import_line(family[0], "_Law", f"{key}:law").split("\n"),
+                "law_switching = _Law.switching if _Law.switching is not None else _Law.demand",
+                "law_demand = _Law.demand if _Law.demand is not None else _Law.switching"]
+    form = "switching" if on_off else "demand"
+    where = max(cls.parameter_count for cls in family)
+    lines = [_import_line(cls, f"_Law{j}", "") for j, cls in enumerate(family)]
+    lines += [f"_rule_{j} = _Law{j}.{form}" for j in range(len(family))]
+    lines += ["", "", '@numba.njit(inline="always")', "def law_switching(m, p):",
+              f"    which = p[{where}]  # the case's law: its index in the family"]
+    for j in range(len(family) - 1):
+        lines += [f"    if which == {j}.0:", f"        return _rule_{j}(m, p)"]
+    lines += [f"    return _rule_{len(family) - 1}(m, p)", "", "", "law_demand = law_switching"]
+    return lines
+
+
+def _header(family, on_off, damper_class, key):
+    laws = ", ".join(f"{cls.__module__}:{cls.__qualname__}" for cls in family)
     damper = f"{damper_class.__module__}:{damper_class.__qualname__}"
     lines = [
-        f"# generated for the law {law} ({'on-off' if on_off else 'continuous'}) and the "
-        f"damper {damper}",
-        f"# sources: law {fingerprint(law_class)}, damper {fingerprint(damper_class)}",
-        *_import_line(law_class, "_Law", f"{key}:law").split("\n"),
+        f"# generated for the law{'s' if len(family) > 1 else ''} {laws} "
+        f"({'on-off' if on_off else 'continuous'}) and the damper {damper}",
+        f"# sources: law {', '.join(fingerprint(cls) for cls in family)}, "
+        f"damper {fingerprint(damper_class)}",
+        *_law_lines(family, on_off, key),
         *_import_line(damper_class, "_Damper", f"{key}:damper").split("\n"),
-        "law_switching = _Law.switching if _Law.switching is not None else _Law.demand",
-        "law_demand = _Law.demand if _Law.demand is not None else _Law.switching",
         f"LAW_ON_OFF = {bool(on_off)}",
-        f"LAW_READS_ACCELERATION = {reads_acceleration(law_class)}",
+        f"LAW_READS_ACCELERATION = {reads_acceleration(family[0])}",
         "damper_target = _Damper.target_law",
         "damper_force = _Damper.force_law",
         "damper_coefficient = _Damper.coefficient_law",
         "damper_out_of_range = _Damper.out_of_range_law",
         f"DAMPER_HAS_RANGE = {damper_class.out_of_range_law is not Damper.out_of_range_law}",
         f"ACTUATOR_IS_OPENING = {bool(getattr(damper_class, 'actuator_is_opening', False))}",
-        f"IMPORTABLE = {importable(law_class) and importable(damper_class)}",
+        f"IMPORTABLE = {all(map(importable, family)) and importable(damper_class)}",
     ]
     return lines
 
@@ -181,12 +246,13 @@ def _tuple_lines(row, size):
     return [f"return ({items},)"]
 
 
-def source(law_class, on_off, damper_class, integrator, metrics, n_p, n_q, block=BLOCK,
+def source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block=BLOCK,
            key="") -> str:
-    """Python source of the quarter car's kernel module for this combination (``key`` names
-    it in ``REGISTRY`` when a class cannot be imported by name)."""
+    """Python source of the quarter car's kernel module for this combination (``family``: a
+    ``law_family``; ``key`` names it in ``REGISTRY`` when a class cannot be imported by
+    name)."""
     metric_header, accumulate, finish = _metric_lines(metrics)
-    header = _common_header(law_class, on_off, damper_class, key, [
+    header = _common_header(family, on_off, damper_class, key, [
         f"INTEGRATOR = {int(integrator)}"], block, n_p, n_q, metric_header)
     return _generate(_TEMPLATE, {
         "header": header, "law_tuple": _tuple_lines("R_P", n_p),
@@ -194,13 +260,13 @@ def source(law_class, on_off, damper_class, integrator, metrics, n_p, n_q, block
         "accumulate": accumulate, "finish": finish})
 
 
-def vehicle_source(law_class, on_off, damper_class, metrics, n_p, n_q, n_body, n_corners,
+def vehicle_source(family, on_off, damper_class, metrics, n_p, n_q, n_body, n_corners,
                    block=BLOCK, key="") -> str:
     """Python source of the kernel module of a car with ``n_corners`` corners and ``n_body``
     body coordinates (``_vehicle_template``): the quarter car's generated law, damper, signal
     and metric code run for every corner, in the lane loops ``vehicle_code`` writes out."""
     metric_header, accumulate, finish = _metric_lines(metrics)
-    header = _common_header(law_class, on_off, damper_class, key, [
+    header = _common_header(family, on_off, damper_class, key, [
         f"N_BODY = {int(n_body)}", f"N_CORNERS = {int(n_corners)}"], block, n_p, n_q,
         metric_header)
     finish = [line.replace("R_ACC", "cr + C_ACC").replace("summary[i, ", "summary[i, corner, ")
@@ -214,11 +280,11 @@ def vehicle_source(law_class, on_off, damper_class, metrics, n_p, n_q, n_body, n
         "step": vehicle_code.step(n_body, n_corners, accumulate), "finish": finish})
 
 
-def _common_header(law_class, on_off, damper_class, key, extra, block, n_p, n_q,
+def _common_header(family, on_off, damper_class, key, extra, block, n_p, n_q,
                    metric_header):
-    """The header lines every kernel module starts with: the law's and the damper's bindings,
+    """The header lines every kernel module starts with: the laws' and the damper's bindings,
     the kernel's own ``extra`` constants, the block, the vector lengths and the metrics'."""
-    return _header(law_class, on_off, damper_class, key) + [
+    return _header(family, on_off, damper_class, key) + [
         *extra, f"BLOCK = {int(block)}", f"CHUNK = {CHUNK}", f"N_P = {max(n_p, 1)}",
         f"N_Q = {max(n_q, 1)}", *metric_header]
 
@@ -232,8 +298,10 @@ def _generate(template, blocks) -> str:
     return _BLOCK.sub(replace, template.read_text())
 
 
-def _identifier(cls):
-    name = re.sub(r"\W", "_", f"{cls.__module__}_{cls.__qualname__}")
+def _identifier(family):
+    cls = family[0]
+    name = re.sub(r"\W", "_", f"{cls.__module__}_{cls.__qualname__}" if len(family) == 1
+                  else "family_" + "_".join(member.__name__ for member in family))
     if len(name) > 80:  # keep file names short
         name = name[-60:] + hashlib.sha256(name.encode()).hexdigest()[:8]
     return name
@@ -297,11 +365,18 @@ os.register_at_fork(after_in_child=_thread_pool.cache_clear)
 @functools.lru_cache(maxsize=None)
 def kernel(law_class, on_off, damper_class, integrator, metrics, n_p, n_q, block=BLOCK):
     """The ``BatchKernel`` of this (law class, on-off form, damper class, integrator, streamed
-    metrics (a tuple of summary keys), law and damper vector lengths, block size)."""
+    metrics (a tuple of summary keys), law and damper vector lengths, block size): the one of
+    the law's family (``law_family``), whose law vector is ``law_vector``'s."""
+    return _family_kernel(law_family(law_class, on_off), on_off, damper_class, integrator,
+                          metrics, n_p, n_q, block)
+
+
+@functools.lru_cache(maxsize=None)
+def _family_kernel(family, on_off, damper_class, integrator, metrics, n_p, n_q, block):
     variant = hashlib.sha256(repr((integrator, metrics, n_p, n_q, block, CHUNK)).encode())
-    name = "_".join(["kernel", _identifier(law_class), "onoff" if on_off else "continuous",
-                     _identifier(damper_class), variant.hexdigest()[:12]])
-    text = source(law_class, on_off, damper_class, integrator, metrics, n_p, n_q, block, name)
+    name = "_".join(["kernel", _identifier(family), "onoff" if on_off else "continuous",
+                     _identifier((damper_class,)), variant.hexdigest()[:12]])
+    text = source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block, name)
     return BatchKernel(_load(name, text).run_block, block)
 
 
@@ -310,12 +385,19 @@ def vehicle_kernel(law_class, on_off, damper_class, metrics, n_p, n_q, n_body, n
                    block=BLOCK):
     """The ``BatchKernel`` of a car with several corners (``_vehicle_template``) for
     this (law class, on-off form, damper class, streamed metrics, vector lengths, body
-    coordinates, corners, block size)."""
+    coordinates, corners, block size): the one of the law's family, as ``kernel``."""
+    return _family_vehicle_kernel(law_family(law_class, on_off), on_off, damper_class,
+                                  metrics, n_p, n_q, n_body, n_corners, block)
+
+
+@functools.lru_cache(maxsize=None)
+def _family_vehicle_kernel(family, on_off, damper_class, metrics, n_p, n_q, n_body, n_corners,
+                           block):
     variant = hashlib.sha256(repr((metrics, n_p, n_q, n_body, n_corners, block,
                                    CHUNK)).encode())
-    name = "_".join(["vehicle", _identifier(law_class), "onoff" if on_off else "continuous",
-                     _identifier(damper_class), variant.hexdigest()[:12]])
-    text = vehicle_source(law_class, on_off, damper_class, metrics, n_p, n_q, n_body,
+    name = "_".join(["vehicle", _identifier(family), "onoff" if on_off else "continuous",
+                     _identifier((damper_class,)), variant.hexdigest()[:12]])
+    text = vehicle_source(family, on_off, damper_class, metrics, n_p, n_q, n_body,
                           n_corners, block, name)
     return BatchKernel(_load(name, text).run_block, block)
 

@@ -135,10 +135,10 @@ def prepare(plan: RunPlan, block: int = build.BLOCK, load=build.compiled):
     outputs = (np.empty((len(plan.keep), n, samples)), np.empty((n, len(metrics))),
                np.zeros((n, N_FLAGS), dtype=np.int64))
     histories, summary, flags = outputs
+    laws = build.law_vector(type(plan.controller), plan.on_off, plan.law_parameters)
     kernel = build.kernel(type(plan.controller), plan.on_off, type(plan.damper), plan.integrator,
-                          metrics, plan.law_parameters.shape[1],
-                          plan.damper_parameters.shape[1], block)
-    arguments = (plan.car_values, plan.law_parameters, plan.control,
+                          metrics, laws.shape[1], plan.damper_parameters.shape[1], block)
+    arguments = (plan.car_values, laws, plan.control,
                  np.array([plan.period_steps, plan.delay_steps], dtype=np.int64), plan.sensing,
                  plan.damper_parameters, plan.tables, plan.table_of_case, plan.levels,
                  plan.time_constant, _exact_maps(plan), road_z, road_v, road_of_case,

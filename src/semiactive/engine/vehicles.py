@@ -421,13 +421,14 @@ def prepare(plan: VehiclePlan, block: int = build.BLOCK, load=build.compiled):
                np.empty((n, n_corners, len(plan.metrics))), np.empty((n, len(BODY_METRICS))),
                np.zeros((n, n_corners, N_FLAGS), dtype=np.int64))
     first = plan.corners[0]
+    laws = build.law_vector(type(first.controller), plan.on_off, plan.law_parameters)
     kernel = build.vehicle_kernel(type(first.controller), plan.on_off, type(first.damper),
-                                  plan.metrics, plan.law_parameters.shape[2],
-                                  plan.damper_parameters.shape[2], n_body, n_corners, block)
+                                  plan.metrics, laws.shape[2], plan.damper_parameters.shape[2],
+                                  n_body, n_corners, block)
     _, group = batching.unique_rows([plan.table_of[:, j] for j in range(n_corners)])
     arguments = (1.0 / car.body_masses(), np.ascontiguousarray(car.kinematics()),
                  np.ascontiguousarray(car.seat_kinematics()), plan.car_values,
-                 plan.law_parameters, plan.control,
+                 laws, plan.control,
                  np.array([plan.period_steps, plan.delay_steps], dtype=np.int64),
                  plan.damper_parameters, plan.tables, plan.table_of, plan.levels,
                  plan.time_constant, plan.road_z, plan.road_v, plan.road_of,

@@ -1,0 +1,87 @@
+"""Law families: the library's laws of one form and kind share one compiled kernel, each case
+running its own law by the index that ends its law vector (``engine.build.law_family``)."""
+
+import numpy as np
+import pytest
+
+import semiactive as sa
+from semiactive.engine import build
+
+CAR = sa.parameter_set("goszczak2020")
+N = 20
+
+
+class OwnGroundhook(sa.control.Groundhook):
+    """The groundhook outside the library: a family of one, its own kernel."""
+
+
+class OwnHybridHook(sa.control.HybridHook):
+    """The hybrid hook outside the library: a family of one, its own kernel."""
+
+
+def _instances(law_class):
+    """Every form of ``law_class`` its tests give (the on-off and the continuous one)."""
+    if issubclass(law_class, sa.control.Skyhook) or issubclass(law_class,
+                                                                sa.control.Groundhook):
+        return [law_class(), law_class(gain=2500.0)]
+    return [law_class()]
+
+
+@pytest.mark.parametrize("law_class", sa.control.LAWS, ids=lambda c: c.__name__)
+def test_every_library_law_declares_the_length_of_its_parameter_vector(law_class):
+    for law in _instances(law_class):
+        assert law.parameters(CAR).shape == (law_class.parameter_count,)
+
+
+def test_the_laws_of_one_form_and_kind_share_one_family_and_a_users_law_has_its_own():
+    on_off = build.law_family(sa.control.SignSwitching, True)
+    assert on_off == (sa.control.SignSwitching, sa.control.Skyhook, sa.control.Groundhook)
+    assert build.law_family(sa.control.ADD, True) == (sa.control.ADD, sa.control.SkyhookADD)
+    continuous = build.law_family(sa.control.ClippedLQR, False)
+    assert sa.control.PowerDriven in continuous and sa.control.HybridHook in continuous
+    assert sa.control.ActiveLQR not in continuous  # an active law is a kind of its own
+    assert build.law_family(sa.control.ActiveLQR, False) == (sa.control.ActiveLQR,)
+    assert build.law_family(OwnGroundhook, True) == (OwnGroundhook,)
+    for law_class in sa.control.LAWS:
+        for form in (True, False):
+            if getattr(law_class, "switching" if form else "demand") is not None:
+                assert law_class in build.law_family(law_class, form)
+
+
+def test_a_law_vector_ends_with_the_laws_index_in_its_family():
+    family = build.law_family(sa.control.HybridHook, False)
+    width = max(cls.parameter_count for cls in family)
+    given = np.array([[2500.0, 0.3], [2000.0, 0.5]])
+    vector = build.law_vector(sa.control.HybridHook, False, given)
+    assert vector.shape == (2, width + 1)
+    np.testing.assert_array_equal(vector[:, :2], given)
+    np.testing.assert_array_equal(vector[:, 2:width], 0.0)
+    np.testing.assert_array_equal(vector[:, width], family.index(sa.control.HybridHook))
+    own = np.array([[1.0], [2.0]])
+    assert build.law_vector(OwnGroundhook, True, own) is own  # a family of one: unchanged
+    with pytest.raises(RuntimeError, match="parameter_count"):
+        build.law_vector(sa.control.HybridHook, False, own)
+
+
+def test_the_laws_of_a_family_run_in_one_compiled_kernel():
+    kernels = {build.kernel(law, True, sa.dampers.TwoState, 0, ("body_acceleration_rms",), 2,
+                            3).run_block for law in build.law_family(sa.control.Skyhook, True)}
+    assert len(kernels) == 1
+
+
+@pytest.mark.parametrize("own, library, damper", [
+    (OwnGroundhook(), sa.control.Groundhook(), sa.dampers.TwoState(
+        c_min=300.0, c_max=np.linspace(1500.0, 3000.0, N))),
+    (OwnHybridHook(gain=2500.0, alpha=0.4), sa.control.HybridHook(gain=2500.0, alpha=0.4),
+     sa.dampers.Continuous(c_min=300.0, c_max=np.linspace(1500.0, 3000.0, N))),
+], ids=["on-off groundhook, the family's last law", "continuous hybrid hook"])
+def test_a_law_run_in_its_familys_kernel_gives_the_bits_of_its_own_kernel(own, library, damper):
+    road = sa.roads.Chirp()
+    options = dict(duration=2.0, dt=1e-3, signals=["body_acceleration", "damping_demand"])
+    alone = sa.simulate(CAR, damper, own, road, **options)
+    shared = sa.simulate(CAR, damper, library, road, **options)
+    assert len(build.law_family(type(library), library.on_off)) > 1
+    for key in alone.summary:
+        np.testing.assert_array_equal(shared.summary[key], alone.summary[key], err_msg=key)
+    for name in ("body_acceleration", "damping_demand"):
+        np.testing.assert_array_equal(shared[name], alone[name], err_msg=name)
