@@ -110,17 +110,18 @@ def _damper_vector(WS, l):
 
 
 @numba.njit
-def _control(m, p, held, hysteresis, max_change, first):
-    """The demand held after this control sample, from the measurement tuple ``m``."""
+def _control(m, p, held, hysteresis, max_change, unlimited):
+    """The demand held after this control sample, from the measurement tuple ``m``; no rate
+    limit where ``unlimited`` (the first sample, or a block with no limit)."""
     if LAW_ON_OFF:
         raw = on_off_demand(law_switching(m, p), held, hysteresis)
     else:
         raw = law_demand(m, p)
-    return raw if first else rate_limited(raw, held, max_change)
+    return raw if unlimited else rate_limited(raw, held, max_change)
 
 
 @numba.njit(inline="always")
-def _exact_control(WS, l, table, first):
+def _exact_control(WS, l, table, unlimited):
     """The demand lane ``l`` holds after a control sample with exact sensing: the law's demand
     from the model's values (the accelerations as they are before this sample's demand acts),
     after the hysteresis and the rate limit."""
@@ -134,11 +135,11 @@ def _exact_control(WS, l, table, first):
     m = exact_measure(x, vx, y, vy, z, ax, ay, WS[R_SOFT, l], WS[R_FIRM, l], vx, 0.0, 0.0, 0.0,
                       0.0)
     return _control(m, _parameters(WS, l), WS[R_HELD, l], WS[R_HYSTERESIS, l],
-                    WS[R_MAX_CHANGE, l], first)
+                    WS[R_MAX_CHANGE, l], unlimited)
 
 
 @numba.njit
-def _sensed_control(WS, l, table, sensing, estimator, case, k, first):
+def _sensed_control(WS, l, table, sensing, estimator, case, k, unlimited):
     """As ``_exact_control`` through the sensing model ``sensing`` (noise, estimation), which
     advances the lane's ``estimator``."""
     x, vx, y, vy, z = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l], WS[R_Z, l]
@@ -149,7 +150,18 @@ def _sensed_control(WS, l, table, sensing, estimator, case, k, first):
     m = measure(estimator, sensing, x, vx, y, vy, z, ax, ay, m1, m2, k2, WS[R_SOFT, l],
                 WS[R_FIRM, l], case, k)
     return _control(m, _parameters(WS, l), WS[R_HELD, l], WS[R_HYSTERESIS, l],
-                    WS[R_MAX_CHANGE, l], first)
+                    WS[R_MAX_CHANGE, l], unlimited)
+
+
+@numba.njit(inline="always")
+def _actuator_now(WS, l, target, first):
+    """The actuator state of lane ``l`` at this sample for its ``target``: the target itself
+    where the actuator has no lag or at the first sample, else the lagged state the last step
+    left. The EXACT integrator runs only dampers without lag (its maps need the damper at one
+    of its two levels), so there it is the target, with no per-lane test."""
+    if INTEGRATOR == EXACT:
+        return target
+    return target if (WS[R_TAU, l] == 0.0 or first) else WS[R_ACTUATOR, l]
 
 
 @numba.njit(inline="always")
@@ -166,7 +178,7 @@ def _record(WS, l, table, histories, keep, i, k, first, delayed, dt):
     q = _damper_vector(WS, l)
     demand = _demand(WS, l, delayed)
     target = damper_target(demand, q)
-    actuator = target if (WS[R_TAU, l] == 0.0 or first) else WS[R_ACTUATOR, l]
+    actuator = _actuator_now(WS, l, target, first)
     fd = damper_force(vx - vy, actuator, q, table)
     ax, ay = accelerations(x, vx, y, vy, z, vz, fd, WS[R_INV_M1, l], WS[R_INV_M2, l], k1, k2, c2)
     jerk = 0.0 if first else (ax - WS[R_PREVIOUS_KEPT, l]) / dt
@@ -201,19 +213,18 @@ def _exact_row(WS, r, l, firm, x, vx, y, vy, z, vz, z1, v1):
 
 
 @numba.njit(inline="always")
-def _actuate(WS, l, table, first, law_in_loop, delayed):
+def _actuate(WS, l, table, first, unlimited, law_in_loop, delayed):
     """(target, actuator) of lane ``l`` at this sample: the law, computed in every lane and
     kept where this step is a control sample (``law_in_loop``), the demand acting now (the
     delayed one with a delay line), the damper's target of it and its actuator state."""
     q = _damper_vector(WS, l)
-    fresh = _exact_control(WS, l, table, first)
+    fresh = _exact_control(WS, l, table, unlimited)
     held = fresh if law_in_loop else WS[R_HELD, l]
     WS[R_HELD, l] = held
     # ``held`` as a value, not ``_demand``'s second load: a select of two loads becomes one
     # load from a selected address, which keeps this lane loop scalar (2.5x slower)
     target = damper_target(WS[R_DEMAND, l] if delayed else held, q)
-    actuator = target if (WS[R_TAU, l] == 0.0 or first) else WS[R_ACTUATOR, l]
-    return target, actuator
+    return target, _actuator_now(WS, l, target, first)
 
 
 @numba.njit(inline="always")
@@ -355,6 +366,9 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
     one_road = True  # every lane of the block on one road: read once per step, no buffer
     for l in range(BLOCK):
         one_road = one_road and lane_road[l] == lane_road[0]
+    rate_free = True  # no lane's demand rate limited: the limit is skipped (with an infinite
+    for l in range(BLOCK):  # limit it returns the demand itself, so the bits are the same)
+        rate_free = rate_free and WS[R_MAX_CHANGE, l] == np.inf
     countdown = 0
     t = CHUNK
     for k in range(n_samples):
@@ -376,6 +390,7 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                 WS[R_Z1, l], WS[R_V1, l] = ZB[t + 1, l], VB[t + 1, l]
             t += 1
         first = k == 0
+        unlimited = first or rate_free  # no rate limit at this sample
         if k == warm_steps:  # the summary's window starts: every accumulator from 0
             for j in range(N_ACCUMULATORS):
                 for l in range(BLOCK):
@@ -387,9 +402,9 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
         law_in_loop = control_now and exact_sensing and n_keep == 0
         if control_now and not law_in_loop:
             for l in range(BLOCK):
-                WS[R_HELD, l] = (_exact_control(WS, l, table, first) if exact_sensing else
+                WS[R_HELD, l] = (_exact_control(WS, l, table, unlimited) if exact_sensing else
                                  _sensed_control(WS, l, table, sensing, estimators[l], case[l],
-                                                 k, first))
+                                                 k, unlimited))
         if delay_steps > 0 and not first:  # the demand acting now: HELD delay_steps steps ago
             slot = (k + 1) % (delay_steps + 1)
             for l in range(BLOCK):  # lane loops, not slices: a slice assignment's shape
@@ -401,7 +416,7 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                     _record(WS, l, table, histories, keep, case[l], k, first, delayed, dt)
         if INTEGRATOR == EXACT:
             for l in range(BLOCK):
-                actuator = _actuate(WS, l, table, first, law_in_loop, delayed)[1]
+                actuator = _actuate(WS, l, table, first, unlimited, law_in_loop, delayed)[1]
                 fd = damper_force(WS[R_VX, l] - WS[R_VY, l], actuator, _damper_vector(WS, l),
                                   table)
                 _sample(WS, l, table, fd, actuator, first, delayed, f0, f1, f2, f3, dt)
@@ -415,7 +430,8 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                 WS[R_ACTUATOR, l] = actuator
         else:
             for l in range(BLOCK):  # the actuator at the sample, at mid-step and at the end
-                target, actuator = _actuate(WS, l, table, first, law_in_loop, delayed)
+                target, actuator = _actuate(WS, l, table, first, unlimited, law_in_loop,
+                                            delayed)
                 decay_half = WS[R_DECAY_HALF, l]
                 WS[R_K_ACTUATOR, l] = actuator
                 WS[R_K_ACTUATOR + 1, l] = target + (actuator - target) * decay_half
