@@ -1,4 +1,4 @@
-"""Law families: the library's laws of one form and kind share one compiled kernel, each case
+"""Law families: the library's on-off laws of one kind share one compiled kernel, each case
 running its own law by the index that ends its law vector (``engine.build.law_family``)."""
 
 import numpy as np
@@ -15,8 +15,8 @@ class OwnGroundhook(sa.control.Groundhook):
     """The groundhook outside the library: a family of one, its own kernel."""
 
 
-class OwnHybridHook(sa.control.HybridHook):
-    """The hybrid hook outside the library: a family of one, its own kernel."""
+class OwnSkyhookADD(sa.control.SkyhookADD):
+    """The mixed skyhook-ADD outside the library: a family of one, its own kernel."""
 
 
 def _instances(law_class):
@@ -33,14 +33,12 @@ def test_every_library_law_declares_the_length_of_its_parameter_vector(law_class
         assert law.parameters(CAR).shape == (law_class.parameter_count,)
 
 
-def test_the_laws_of_one_form_and_kind_share_one_family_and_a_users_law_has_its_own():
+def test_the_on_off_laws_of_one_kind_share_a_family_and_any_other_law_has_its_own():
     on_off = build.law_family(sa.control.SignSwitching, True)
     assert on_off == (sa.control.SignSwitching, sa.control.Skyhook, sa.control.Groundhook)
     assert build.law_family(sa.control.ADD, True) == (sa.control.ADD, sa.control.SkyhookADD)
-    continuous = build.law_family(sa.control.ClippedLQR, False)
-    assert sa.control.PowerDriven in continuous and sa.control.HybridHook in continuous
-    assert sa.control.ActiveLQR not in continuous  # an active law is a kind of its own
-    assert build.law_family(sa.control.ActiveLQR, False) == (sa.control.ActiveLQR,)
+    for law_class in (sa.control.ClippedLQR, sa.control.Skyhook, sa.control.Passive):
+        assert build.law_family(law_class, False) == (law_class,)  # continuous: its own
     assert build.law_family(OwnGroundhook, True) == (OwnGroundhook,)
     for law_class in sa.control.LAWS:
         for form in (True, False):
@@ -49,18 +47,21 @@ def test_the_laws_of_one_form_and_kind_share_one_family_and_a_users_law_has_its_
 
 
 def test_a_law_vector_ends_with_the_laws_index_in_its_family():
-    family = build.law_family(sa.control.HybridHook, False)
+    family = build.law_family(sa.control.SignSwitching, True)
     width = max(cls.parameter_count for cls in family)
-    given = np.array([[2500.0, 0.3], [2000.0, 0.5]])
-    vector = build.law_vector(sa.control.HybridHook, False, given)
+    given = np.zeros((2, 1))  # SignSwitching has no parameter: one placeholder column
+    vector = build.law_vector(sa.control.SignSwitching, True, given)
     assert vector.shape == (2, width + 1)
-    np.testing.assert_array_equal(vector[:, :2], given)
-    np.testing.assert_array_equal(vector[:, 2:width], 0.0)
-    np.testing.assert_array_equal(vector[:, width], family.index(sa.control.HybridHook))
-    own = np.array([[1.0], [2.0]])
-    assert build.law_vector(OwnGroundhook, True, own) is own  # a family of one: unchanged
+    np.testing.assert_array_equal(vector[:, :width], 0.0)
+    np.testing.assert_array_equal(vector[:, width], family.index(sa.control.SignSwitching))
+    gains = np.array([[2500.0], [2000.0]])
+    vector = build.law_vector(sa.control.Groundhook, True, gains)
+    np.testing.assert_array_equal(vector[:, 0], gains[:, 0])
+    np.testing.assert_array_equal(vector[:, width], family.index(sa.control.Groundhook))
+    assert build.law_vector(OwnGroundhook, True, gains) is gains  # a family of one
+    assert build.law_vector(sa.control.Skyhook, False, gains) is gains  # continuous: its own
     with pytest.raises(RuntimeError, match="parameter_count"):
-        build.law_vector(sa.control.HybridHook, False, own)
+        build.law_vector(sa.control.Groundhook, True, np.zeros((2, 3)))
 
 
 def test_the_laws_of_a_family_run_in_one_compiled_kernel():
@@ -72,9 +73,10 @@ def test_the_laws_of_a_family_run_in_one_compiled_kernel():
 @pytest.mark.parametrize("own, library, damper", [
     (OwnGroundhook(), sa.control.Groundhook(), sa.dampers.TwoState(
         c_min=300.0, c_max=np.linspace(1500.0, 3000.0, N))),
-    (OwnHybridHook(gain=2500.0, alpha=0.4), sa.control.HybridHook(gain=2500.0, alpha=0.4),
-     sa.dampers.Continuous(c_min=300.0, c_max=np.linspace(1500.0, 3000.0, N))),
-], ids=["on-off groundhook, the family's last law", "continuous hybrid hook"])
+    (OwnSkyhookADD(crossover_frequency=1.5), sa.control.SkyhookADD(crossover_frequency=1.5),
+     sa.dampers.Hydraulic()),
+], ids=["groundhook on TwoState, its family's last law",
+        "skyhook-ADD on Hydraulic, with a parameter and the accelerations"])
 def test_a_law_run_in_its_familys_kernel_gives_the_bits_of_its_own_kernel(own, library, damper):
     road = sa.roads.Chirp()
     options = dict(duration=2.0, dt=1e-3, signals=["body_acceleration", "damping_demand"])

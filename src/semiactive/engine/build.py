@@ -74,25 +74,25 @@ def _import_line(cls, alias, key):
 
 
 def law_family(law_class, on_off) -> tuple:
-    """The laws whose rules one kernel holds, ``law_class`` among them: the library's laws
-    (``control.LAWS``) that declare their ``parameter_count`` and share ``law_class``'s form
-    (on-off, through the switching function, or continuous, through the demand), its need of
-    the accelerations (``reads_acceleration``) and its kind (semi-active or active). A law
-    outside the library is a family of one.
+    """The laws whose rules one kernel holds, ``law_class`` among them: for an on-off law of
+    the library (``control.LAWS``) that declares its ``parameter_count``, the library's on-off
+    laws that declare theirs and share its need of the accelerations (``reads_acceleration``)
+    and its kind (semi-active or active); any other law is a family of one.
 
     Why: every distinct kernel costs seconds of compilation, and `make paper` needed 13 of
     them, one per (law, damper) pair it runs. Each lane of a family's kernel computes every
-    law of the family and keeps its own case's (selects, not branches, so the lane loops stay
-    vector code); the laws are a few operations each against the step's hundreds, the price of
-    compiling one kernel where there were several (docs/engine.md)."""
-    if law_class not in LAWS or law_class.parameter_count is None:
+    law of the family and keeps its own case's (branches the vectoriser turns into selects):
+    an on-off law's switching function is a few multiplications, nothing against the step's
+    hundreds of operations. A continuous law is not shared: its demand carries branches and a
+    division, and with three or more such demands in one lane loop LLVM left the loop scalar,
+    4.4x slower than the law's own kernel (docs/engine.md)."""
+    if not on_off or law_class not in LAWS or law_class.parameter_count is None:
         return (law_class,)
-    form = "switching" if on_off else "demand"
 
     def kind(cls):
         return reads_acceleration(cls), cls.active
 
-    return tuple(cls for cls in LAWS if getattr(cls, form) is not None
+    return tuple(cls for cls in LAWS if cls.switching is not None
                  and cls.parameter_count is not None and kind(cls) == kind(law_class))
 
 
@@ -115,18 +115,18 @@ def law_vector(law_class, on_off, parameters):
     return vector
 
 
-def _law_lines(family, on_off, key):
+def _law_lines(family, key):
     """The lines binding ``law_switching`` and ``law_demand`` to the rule of the family's
-    law: for a family of one its own functions; for several, a function that computes the
-    case's law by the index that ends its vector (``law_vector``)."""
+    law: for a family of one its own functions; for several (on-off laws), a switching
+    function that computes the case's law by the index that ends its vector
+    (``law_vector``)."""
     if len(family) == 1:
         return [*_import_line(family[0], "_Law", f"{key}:law").split("\n"),
                 "law_switching = _Law.switching if _Law.switching is not None else _Law.demand",
                 "law_demand = _Law.demand if _Law.demand is not None else _Law.switching"]
-    form = "switching" if on_off else "demand"
     where = max(cls.parameter_count for cls in family)
     lines = [_import_line(cls, f"_Law{j}", "") for j, cls in enumerate(family)]
-    lines += [f"_rule_{j} = _Law{j}.{form}" for j in range(len(family))]
+    lines += [f"_rule_{j} = _Law{j}.switching" for j in range(len(family))]
     lines += ["", "", '@numba.njit(inline="always")', "def law_switching(m, p):",
               f"    which = p[{where}]  # the case's law: its index in the family"]
     for j in range(len(family) - 1):
@@ -143,7 +143,7 @@ def _header(family, on_off, damper_class, key):
         f"({'on-off' if on_off else 'continuous'}) and the damper {damper}",
         f"# sources: law {', '.join(fingerprint(cls) for cls in family)}, "
         f"damper {fingerprint(damper_class)}",
-        *_law_lines(family, on_off, key),
+        *_law_lines(family, key),
         *_import_line(damper_class, "_Damper", f"{key}:damper").split("\n"),
         f"LAW_ON_OFF = {bool(on_off)}",
         f"LAW_READS_ACCELERATION = {reads_acceleration(family[0])}",
