@@ -15,7 +15,7 @@ import semiactive as sa
 from cars import bench as bench_cars
 from common import best_time
 from gamt_sweep import bench as bench_gamt_sweep
-from engine import bench_engine, bench_roads_and_dampers
+from engine import bench_engine, bench_roads_and_dampers, paired
 from laws import bench_contract, bench_laws
 from profile_file import bench as bench_profile_file
 from sweeps import bench as bench_sweeps
@@ -57,9 +57,14 @@ def bench_seed_batch():
         sa.simulate(car, damper, controller, road, duration=DURATION, dt=DT, signals=[],
                     summary=["body_acceleration_rms"])
 
-    engine_time = best_time(engine)
-    rms_only_time = best_time(engine_rms_only)
-    script_time = best_time(lambda: typical_script_case(car, 22.0, 2200.0, road), repeats=2)
+    def script():
+        typical_script_case(car, 22.0, 2200.0, road)
+
+    # paired, as the engine's other ratios (benchmarks/engine.py): this machine's speed moves
+    # by tens of % within minutes, and timing the two sides minutes apart moved this ratio by
+    # as much (22,000x and 32,000x in two runs of one day)
+    ratio, script_time, engine_time = paired(script, engine, pairs=3)
+    rms_only_ratio = paired(script, engine_rms_only, pairs=3)[0]
     single = sa.dampers.TwoState(c_min=22.0, c_max=2200.0)
     reference_time = best_time(lambda: sa.simulate(car, single, controller, road, dt=DT,
                                                    signals=[], method="reference"), repeats=1)
@@ -70,8 +75,8 @@ def bench_seed_batch():
         "engine_seconds": engine_time,
         "case_steps_per_second": N_CASES * steps / engine_time,
         "solve_ivp_script_seconds_per_case": script_time,
-        "ratio_to_solve_ivp_script": script_time / per_case,
-        "ratio_to_solve_ivp_script_rms_only": script_time / (rms_only_time / N_CASES),
+        "ratio_to_solve_ivp_script": ratio * N_CASES,
+        "ratio_to_solve_ivp_script_rms_only": rms_only_ratio * N_CASES,
         "reference_seconds_per_case": reference_time,
         "ratio_to_reference_path": reference_time / per_case,
     }

@@ -124,6 +124,49 @@ def test_step_too_large_for_rk4_stability_is_refused(car):
         sa.simulate(car, stiff, sa.control.SignSwitching(), sa.roads.Chirp(), dt=1e-3)
 
 
+def _random_combos(rng, n):
+    """(n, 6) m1, m2, k1, k2, c2, c over orders of magnitude around a car's values."""
+    return np.column_stack([rng.uniform(50.0, 2000.0, n), rng.uniform(5.0, 200.0, n),
+                            10 ** rng.uniform(3.0, 6.0, n), 10 ** rng.uniform(4.0, 7.0, n),
+                            rng.uniform(0.0, 500.0, n), 10 ** rng.uniform(0.0, 5.5, n)])
+
+
+def test_the_eigenvalue_bound_bounds_every_eigenvalue_and_spares_a_usual_car_the_solve(car):
+    from semiactive.engine.linear import eigenvalue_bound, eigenvalues
+    combos = _random_combos(np.random.default_rng(3), 20_000)
+    largest = np.abs(eigenvalues(*combos.T)).max(axis=-1)
+    assert np.all(eigenvalue_bound(*combos.T) >= largest * (1 - 1e-12))
+    values = [car.sprung_mass, car.unsprung_mass, car.spring_stiffness, car.tyre_stiffness,
+              car.tyre_damping, 3000.0]
+    # below the oscillation check's limit at dt = 1 ms: the seed's batches skip the solve
+    assert eigenvalue_bound(*values) < 2 * np.pi / (8 * 1e-3)
+
+
+@pytest.mark.parametrize("integrator", ["exact", "rk4"])
+def test_the_step_check_decides_and_words_as_with_every_eigenvalue(integrator, monkeypatch):
+    """The check computes eigenvalues only where the bound could fail; its verdicts and its
+    messages are those of the check on every combination's eigenvalues."""
+    from semiactive.engine import batch
+    damper = sa.dampers.TwoState(c_min=10.0, c_max=3000.0)
+    code = batch.RK4 if integrator == "rk4" else batch.EXACT
+    rng = np.random.default_rng(5)
+
+    def outcome(combos, dt):
+        try:
+            batch.check_step(combos, dt, code, damper)
+        except sa.ParameterError as error:
+            return str(error)
+        return None
+
+    for dt in (5e-4, 2e-3, 5e-3, 2e-2):
+        combos = _random_combos(rng, 300)
+        fast = outcome(combos, dt)
+        with monkeypatch.context() as patch:  # every combination's eigenvalues
+            patch.setattr(batch, "eigenvalue_bound", lambda *p: np.full(len(p[0]), np.inf))
+            full = outcome(combos, dt)
+        assert fast == full
+
+
 def test_step_too_large_for_a_stiff_exact_run_is_accepted(car):
     """The exact integrator has no stability limit: a very stiff firm setting is fine."""
     stiff = sa.dampers.TwoState(c_min=0.0, c_max=2e5)

@@ -25,7 +25,7 @@ from ..signals import (SIGNAL_INDEX, SIGNAL_NAMES, WEIGHTED_METRICS, all_metric_
                        summary_keys)
 from ..vehicle import STANDARD_GRAVITY, QuarterCar
 from .kernel import EXACT, RK4
-from .linear import eigenvalues
+from .linear import eigenvalue_bound, eigenvalues
 
 INTEGRATORS = ("auto", "exact", "rk4")
 RK4_STABILITY_LIMIT = 2.5
@@ -353,7 +353,17 @@ def control_timing(controller, dt, duration):
 
 def check_step(combos, dt, integrator, damper):
     """Refuse a step too large for the fastest mode of any (car, coefficient) combination,
-    naming the damper where its coefficient sets that mode."""
+    naming the damper where its coefficient sets that mode. Only the combinations whose
+    ``eigenvalue_bound`` exceeds a limit get their eigenvalues computed: the others pass both
+    checks (|Im lambda| <= |lambda| <= the bound), and the worst combination of a failing
+    check is always among the computed ones, so the verdict and the message are those of
+    every combination's eigenvalues."""
+    limit = 2 * np.pi / (SAMPLES_PER_PERIOD * dt)  # |Im lambda| the oscillation check allows
+    if integrator == RK4:
+        limit = min(limit, RK4_STABILITY_LIMIT / dt)
+    combos = combos[~(eigenvalue_bound(*combos.T) <= limit)]  # a NaN bound is computed too
+    if combos.shape[0] == 0:
+        return
     lam = eigenvalues(*combos.T)
     magnitude = np.abs(lam).max()
     oscillation = np.abs(lam.imag).max() / (2 * np.pi)

@@ -85,6 +85,20 @@ def eigenvalues(m1, m2, k1, k2, c2, c):
     return np.linalg.eigvals(a)
 
 
+def eigenvalue_bound(m1, m2, k1, k2, c2, c):
+    """An upper bound on |lambda| of A(c) for arrays of parameters (as ``state_matrices``)
+    [1/s]: the largest absolute row sum of D A D^-1 with D = diag(w1, 1, w2, 1), w1 =
+    sqrt(k1 / m1), w2 = sqrt((k1 + k2) / m2). A similar matrix has A's eigenvalues and an
+    induced norm bounds them; this scaling makes the bound about the wheel-hop frequency plus
+    the damping rates, a few times the fastest |lambda| for a car's usual values, for
+    microseconds where the eigenvalues of 10,000 cases take tens of milliseconds."""
+    m1, m2, k1, k2, c2, c = (np.asarray(v, float) for v in (m1, m2, k1, k2, c2, c))
+    w1, w2 = np.sqrt(k1 / m1), np.sqrt((k1 + k2) / m2)
+    body_row = w1 + 2.0 * c / m1 + k1 / (m1 * w2)
+    wheel_row = k1 / (m2 * w1) + (2.0 * c + c2) / m2 + w2
+    return np.maximum(body_row, wheel_row)
+
+
 @numba.njit(cache=True)
 def _matmul_into(a, b, out):
     n = a.shape[0]
