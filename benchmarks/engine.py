@@ -14,7 +14,6 @@ import time
 import numpy as np
 
 import baseline
-from common import best_time
 import semiactive as sa
 from semiactive.engine import batch, fast
 
