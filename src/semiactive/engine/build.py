@@ -298,10 +298,17 @@ def _generate(template, blocks) -> str:
     return _BLOCK.sub(replace, template.read_text())
 
 
-def _identifier(family):
-    cls = family[0]
-    name = re.sub(r"\W", "_", f"{cls.__module__}_{cls.__qualname__}" if len(family) == 1
-                  else "family_" + "_".join(member.__name__ for member in family))
+def _identifier(cls):
+    return _file_name_part(f"{cls.__module__}_{cls.__qualname__}")
+
+
+def _family_identifier(family):
+    return (_identifier(family[0]) if len(family) == 1
+            else _file_name_part("family_" + "_".join(member.__name__ for member in family)))
+
+
+def _file_name_part(text):
+    name = re.sub(r"\W", "_", text)
     if len(name) > 80:  # keep file names short
         name = name[-60:] + hashlib.sha256(name.encode()).hexdigest()[:8]
     return name
@@ -374,8 +381,8 @@ def kernel(law_class, on_off, damper_class, integrator, metrics, n_p, n_q, block
 @functools.lru_cache(maxsize=None)
 def _family_kernel(family, on_off, damper_class, integrator, metrics, n_p, n_q, block):
     variant = hashlib.sha256(repr((integrator, metrics, n_p, n_q, block, CHUNK)).encode())
-    name = "_".join(["kernel", _identifier(family), "onoff" if on_off else "continuous",
-                     _identifier((damper_class,)), variant.hexdigest()[:12]])
+    name = "_".join(["kernel", _family_identifier(family), "onoff" if on_off else "continuous",
+                     _identifier(damper_class), variant.hexdigest()[:12]])
     text = source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block, name)
     return BatchKernel(_load(name, text).run_block, block)
 
@@ -395,8 +402,8 @@ def _family_vehicle_kernel(family, on_off, damper_class, metrics, n_p, n_q, n_bo
                            block):
     variant = hashlib.sha256(repr((metrics, n_p, n_q, n_body, n_corners, block,
                                    CHUNK)).encode())
-    name = "_".join(["vehicle", _identifier(family), "onoff" if on_off else "continuous",
-                     _identifier((damper_class,)), variant.hexdigest()[:12]])
+    name = "_".join(["vehicle", _family_identifier(family), "onoff" if on_off else "continuous",
+                     _identifier(damper_class), variant.hexdigest()[:12]])
     text = vehicle_source(family, on_off, damper_class, metrics, n_p, n_q, n_body,
                           n_corners, block, name)
     return BatchKernel(_load(name, text).run_block, block)
