@@ -9,6 +9,7 @@ import pytest
 import semiactive as sa
 from semiactive import signals
 from semiactive.engine import batch, build, fast
+from semiactive.engine.kernel import RK4
 
 CAR = sa.parameter_set("goszczak2020")
 N = 37  # not a multiple of any block size: the last block has idle lanes
@@ -38,6 +39,9 @@ CASES = {
         sa.control.Skyhook(gain=2500.0),
         sa.roads.Chirp(end_frequency=8.0, sweep_rate=5.0,
                        amplitude=np.r_[np.full(20, 0.03), np.linspace(0.01, 0.05, N - 20)])),
+    # its table's force runs in lane loops of its own between the Runge-Kutta stages'
+    "hydraulic damper, ADD": (sa.dampers.Hydraulic(max_speed=np.linspace(3.0, 6.0, N)),
+                              sa.control.ADD(), SHARED_ROAD),
 }
 
 
@@ -57,6 +61,24 @@ def test_block_size_and_threads_change_no_bit(name):
         for a, b in zip(reference, got):
             np.testing.assert_array_equal(a, b)
     assert np.all(np.isfinite(reference[1]))
+
+
+class _ForceInItsOwnLoops(sa.dampers.TwoState):
+    """TwoState with its force in lane loops of its own, as a table's force runs."""
+
+    force_vectorises = False
+
+
+def test_the_runge_kutta_step_in_one_lane_loop_equals_the_step_in_several():
+    fields = dict(c_min=100.0, c_max=np.linspace(1500, 3000, N), time_constant=0.01)
+    for summary in (None, ["body_acceleration_rms"]):
+        one = _plan(sa.dampers.TwoState(**fields), sa.control.SignSwitching(), SHARED_ROAD,
+                    summary)
+        several = _plan(_ForceInItsOwnLoops(**fields), sa.control.SignSwitching(),
+                        SHARED_ROAD, summary)
+        assert one.integrator == several.integrator == RK4
+        for a, b in zip(fast.run(one), fast.run(several)):
+            np.testing.assert_array_equal(a, b)
 
 
 def test_per_case_roads_equal_the_same_roads_run_one_by_one():

@@ -81,6 +81,10 @@ class Damper:
     reference_force_law: ClassVar = None
     coefficient_law: ClassVar = staticmethod(_viscous_coefficient)
     out_of_range_law: ClassVar = staticmethod(_always_in_range)
+    force_vectorises: ClassVar[bool] = True
+    """Whether ``force_law`` compiles to vector code across cases (arithmetic only): the
+    Runge-Kutta kernel then runs each step in one lane loop; False (a table lookup, whose
+    gathers stay scalar) gives the force lane loops of its own."""
     range_fields: ClassVar[tuple[str, ...]] = ()
     """The fields that set ``coefficient_range`` most directly (named when the firmest
     coefficient makes the step too large)."""
@@ -374,6 +378,7 @@ class Hydraulic(Damper):
     reference_force_law: ClassVar = staticmethod(_hydraulic_exact_force)
     coefficient_law: ClassVar = staticmethod(_hydraulic_coefficient)
     out_of_range_law: ClassVar = staticmethod(_hydraulic_out_of_range)
+    force_vectorises: ClassVar[bool] = False
 
     def __post_init__(self):
         check_fields(self, {

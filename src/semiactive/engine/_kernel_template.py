@@ -26,6 +26,9 @@ block size or the number of threads. The cases of a block share one damper table
   RK4: classical Runge-Kutta on the mechanics, with a lagged actuator state taken from its
   exact exponential solution within the step, any damper force law, and the road from the
   cubic Hermite interpolant of its samples (the same road model the EXACT maps assume).
+  With a force law that vectorises (``Damper.force_vectorises``) the whole step is one lane
+  loop, its stage states in registers; a table's force (its gathers stay scalar) runs in lane
+  loops of its own between the stages', which keep their states in the workspace.
 
 The summary leaves out the warm-up, the first ``warm_steps`` samples: at step ``warm_steps``
 (the same for every lane, a branch outside the lane loops) every accumulator starts again
@@ -63,6 +66,7 @@ damper_coefficient = _Damper.coefficient_law
 damper_out_of_range = _Damper.out_of_range_law
 DAMPER_HAS_RANGE = False
 ACTUATOR_IS_OPENING = False
+FORCE_VECTORISES = True
 IMPORTABLE = True
 INTEGRATOR = EXACT
 BLOCK = 16
@@ -256,6 +260,41 @@ def _sample(WS, l, table, fd, actuator, first, delayed, f0, f1, f2, f3, dt):
 
 
 @numba.njit(inline="always")
+def _lagged(target, actuator, decay_half):
+    """(mid-step, end) actuator states [its unit] from the ``actuator`` state at the sample
+    towards ``target``, on the exact exponential solution of the lag (``decay_half`` =
+    exp(-dt / (2 tau)), 0 without lag)."""
+    return (target + (actuator - target) * decay_half,
+            target + (actuator - target) * decay_half * decay_half)
+
+
+@numba.njit(inline="always")
+def _advanced(x, vx, y, vy, step, vx_s, vy_s, ax, ay):
+    """A Runge-Kutta stage state: the step's start state (x, vx, y, vy) advanced by ``step``
+    [s] at a stage's velocities ``vx_s``, ``vy_s`` [m/s] and accelerations ``ax``, ``ay``
+    [m/s^2]."""
+    return x + step * vx_s, vx + step * ax, y + step * vy_s, vy + step * ay
+
+
+@numba.njit(inline="always")
+def _rk4_state(x, vx, y, vy, a1, a2, a3, a4, b1, b2, b3, b4, dt):
+    """The state after the step of ``dt`` [s] from (x, vx, y, vy), from the four stages'
+    body (a) and wheel (b) accelerations [m/s^2]."""
+    return (x + dt * (vx + dt * (a1 + a2 + a3) / 6.0),
+            vx + dt * (a1 + 2 * a2 + 2 * a3 + a4) / 6.0,
+            y + dt * (vy + dt * (b1 + b2 + b3) / 6.0),
+            vy + dt * (b1 + 2 * b2 + 2 * b3 + b4) / 6.0)
+
+
+@numba.njit(inline="always")
+def _rates(WS, l, x, vx, y, vy, zs, vzs, fd):
+    """(body, wheel) accelerations [m/s^2] of lane ``l`` at the stage state (x, vx, y, vy)
+    under the road ``zs`` [m], ``vzs`` [m/s] and the damper force ``fd`` [N]."""
+    return accelerations(x, vx, y, vy, zs, vzs, fd, WS[R_INV_M1, l], WS[R_INV_M2, l],
+                         WS[R_CAR + 2, l], WS[R_CAR + 3, l], WS[R_CAR + 4, l])
+
+
+@numba.njit(inline="always")
 def _stage_forces(WS, table, actuator_row):
     """Every lane's damper force [N] at its Runge-Kutta stage state, with the actuator state
     of workspace row ``actuator_row``, into row R_K_FORCE: a lane loop of its own, so that a
@@ -268,22 +307,19 @@ def _stage_forces(WS, table, actuator_row):
 
 @numba.njit(inline="always")
 def _stage_rates(WS, l, zs, vzs):
-    """(body, wheel) accelerations [m/s^2] of lane ``l`` at its stage state, under the road
-    ``zs`` [m], ``vzs`` [m/s] and the stage's force (row R_K_FORCE)."""
-    return accelerations(WS[R_K_STATE, l], WS[R_K_STATE + 1, l], WS[R_K_STATE + 2, l],
-                         WS[R_K_STATE + 3, l], zs, vzs, WS[R_K_FORCE, l], WS[R_INV_M1, l],
-                         WS[R_INV_M2, l], WS[R_CAR + 2, l], WS[R_CAR + 3, l], WS[R_CAR + 4, l])
+    """(body, wheel) accelerations [m/s^2] of lane ``l`` at its stage state in the workspace,
+    under the road ``zs`` [m], ``vzs`` [m/s] and the stage's force (row R_K_FORCE)."""
+    return _rates(WS, l, WS[R_K_STATE, l], WS[R_K_STATE + 1, l], WS[R_K_STATE + 2, l],
+                  WS[R_K_STATE + 3, l], zs, vzs, WS[R_K_FORCE, l])
 
 
 @numba.njit(inline="always")
 def _next_stage(WS, l, step, ax, ay):
     """The next Runge-Kutta stage state of lane ``l``: the step's start state advanced by
     ``step`` [s] at the current stage's velocities and accelerations ``ax``, ``ay``."""
-    vx_s, vy_s = WS[R_K_STATE + 1, l], WS[R_K_STATE + 3, l]
-    WS[R_K_STATE, l] = WS[R_X, l] + step * vx_s
-    WS[R_K_STATE + 1, l] = WS[R_VX, l] + step * ax
-    WS[R_K_STATE + 2, l] = WS[R_Y, l] + step * vy_s
-    WS[R_K_STATE + 3, l] = WS[R_VY, l] + step * ay
+    (WS[R_K_STATE, l], WS[R_K_STATE + 1, l], WS[R_K_STATE + 2, l],
+     WS[R_K_STATE + 3, l]) = _advanced(WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l], step,
+                                       WS[R_K_STATE + 1, l], WS[R_K_STATE + 3, l], ax, ay)
 
 
 @numba.njit(cache=True, nogil=True, fastmath={"contract"}, error_model="numpy")
@@ -428,14 +464,36 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                 WS[R_Y, l] = _exact_row(WS, 2, l, firm, x, vx, y, vy, z, vz, z1, v1)
                 WS[R_VY, l] = _exact_row(WS, 3, l, firm, x, vx, y, vy, z, vz, z1, v1)
                 WS[R_ACTUATOR, l] = actuator
-        else:
+        elif FORCE_VECTORISES:  # the whole Runge-Kutta step in one lane loop, in registers
+            for l in range(BLOCK):
+                target, actuator = _actuate(WS, l, table, first, unlimited, law_in_loop,
+                                            delayed)
+                middle, end = _lagged(target, actuator, WS[R_DECAY_HALF, l])
+                q = _damper_vector(WS, l)
+                x, vx, y, vy = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l]
+                z1, v1 = WS[R_Z1, l], WS[R_V1, l]
+                a1, b1 = _sample(WS, l, table, damper_force(vx - vy, actuator, q, table),
+                                 actuator, first, delayed, f0, f1, f2, f3, dt)
+                zm, vzm = hermite(WS[R_Z, l], WS[R_VZ, l], z1, v1, 0.5, dt)
+                x2, vx2, y2, vy2 = _advanced(x, vx, y, vy, 0.5 * dt, vx, vy, a1, b1)
+                a2, b2 = _rates(WS, l, x2, vx2, y2, vy2, zm, vzm,
+                                damper_force(vx2 - vy2, middle, q, table))
+                x3, vx3, y3, vy3 = _advanced(x, vx, y, vy, 0.5 * dt, vx2, vy2, a2, b2)
+                a3, b3 = _rates(WS, l, x3, vx3, y3, vy3, zm, vzm,
+                                damper_force(vx3 - vy3, middle, q, table))
+                x4, vx4, y4, vy4 = _advanced(x, vx, y, vy, dt, vx3, vy3, a3, b3)
+                a4, b4 = _rates(WS, l, x4, vx4, y4, vy4, z1, v1,
+                                damper_force(vx4 - vy4, end, q, table))
+                WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l] = _rk4_state(
+                    x, vx, y, vy, a1, a2, a3, a4, b1, b2, b3, b4, dt)
+                WS[R_ACTUATOR, l] = end
+        else:  # the force in lane loops of its own (``_stage_forces``), the stages in WS
             for l in range(BLOCK):  # the actuator at the sample, at mid-step and at the end
                 target, actuator = _actuate(WS, l, table, first, unlimited, law_in_loop,
                                             delayed)
-                decay_half = WS[R_DECAY_HALF, l]
                 WS[R_K_ACTUATOR, l] = actuator
-                WS[R_K_ACTUATOR + 1, l] = target + (actuator - target) * decay_half
-                WS[R_K_ACTUATOR + 2, l] = target + (actuator - target) * decay_half * decay_half
+                WS[R_K_ACTUATOR + 1, l], WS[R_K_ACTUATOR + 2, l] = _lagged(
+                    target, actuator, WS[R_DECAY_HALF, l])
                 for j in range(4):
                     WS[R_K_STATE + j, l] = WS[R_X + j, l]
             _stage_forces(WS, table, R_K_ACTUATOR)
@@ -462,11 +520,9 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                 a1, b1 = WS[R_K_RATES, l], WS[R_K_RATES + 1, l]
                 a2, b2 = WS[R_K_RATES + 2, l], WS[R_K_RATES + 3, l]
                 a3, b3 = WS[R_K_RATES + 4, l], WS[R_K_RATES + 5, l]
-                x, vx, y, vy = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l]
-                WS[R_X, l] = x + dt * (vx + dt * (a1 + a2 + a3) / 6.0)
-                WS[R_Y, l] = y + dt * (vy + dt * (b1 + b2 + b3) / 6.0)
-                WS[R_VX, l] = vx + dt * (a1 + 2 * a2 + 2 * a3 + a4) / 6.0
-                WS[R_VY, l] = vy + dt * (b1 + 2 * b2 + 2 * b3 + b4) / 6.0
+                WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l] = _rk4_state(
+                    WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l], a1, a2, a3, a4, b1, b2,
+                    b3, b4, dt)
                 WS[R_ACTUATOR, l] = WS[R_K_ACTUATOR + 2, l]
         if delay_steps > 0:  # this step's demand enters the delay line (every slot at first)
             slot = k % (delay_steps + 1)

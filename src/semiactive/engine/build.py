@@ -153,6 +153,7 @@ def _header(family, on_off, damper_class, key):
         "damper_out_of_range = _Damper.out_of_range_law",
         f"DAMPER_HAS_RANGE = {damper_class.out_of_range_law is not Damper.out_of_range_law}",
         f"ACTUATOR_IS_OPENING = {bool(getattr(damper_class, 'actuator_is_opening', False))}",
+        f"FORCE_VECTORISES = {bool(damper_class.force_vectorises)}",
         f"IMPORTABLE = {all(map(importable, family)) and importable(damper_class)}",
     ]
     return lines
