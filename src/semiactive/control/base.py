@@ -6,6 +6,10 @@ A law is one frozen dataclass whose class carries its compiled rule:
   (``measurements.MEASUREMENTS``) and the law's flat parameter vector ``p``; the law asks for
   the firm setting (demand 1) where it is < 0 and the soft one (demand 0) where it is > 0;
 - ``demand(m, p) -> [0, 1]`` for a continuous law (0 = softest, 1 = firmest);
+- ``clipped_force(m, p) -> (F, possible)`` for a clipped continuous law, whose demand asks for
+  the coefficient F / v_def [N s/m] where a semi-active damper can give it (``possible``, the
+  law's F v_def > 0) and the softest setting elsewhere: its ``demand`` is then
+  ``measurements.clipped_law_demand`` of it, and the library's clipped laws share one kernel;
 - ``parameters(car)``: the vector ``p`` for one case (scalar fields, one ``QuarterCar``);
 - ``parameter_count``: the length of that vector, the same for every instance; a library law
   (``LAWS``) declares it, so that its kernel is compiled once for the laws of its family
@@ -66,6 +70,7 @@ class Controller:
 
     switching: ClassVar = None
     demand: ClassVar = None
+    clipped_force: ClassVar = None
     reads: ClassVar[tuple[str, ...]] = ()
     locatable: ClassVar[bool] = False
     switching_unit: ClassVar[str] = "-"

@@ -32,7 +32,8 @@ import numpy as np
 from .._validation import check_number
 from .base import Controller
 from .measurements import (
-    BODY_VELOCITY, DEFLECTION_VELOCITY, FIRM_LEVEL, WHEEL_VELOCITY, coefficient_demand,
+    BODY_VELOCITY, DEFLECTION_VELOCITY, FIRM_LEVEL, WHEEL_VELOCITY, clipped_law_demand,
+    linear_clipped_demand, linear_clipped_force, linear_gains,
 )
 
 
@@ -42,26 +43,8 @@ def _skyhook_switching(m, p):
 
 
 @numba.njit(inline="always")
-def _skyhook_demand(m, p):
-    body = m[BODY_VELOCITY]
-    velocity = m[DEFLECTION_VELOCITY]
-    if body * velocity <= 0.0:
-        return 0.0
-    return coefficient_demand(p[0] * body / velocity, m)
-
-
-@numba.njit(inline="always")
 def _groundhook_switching(m, p):
     return m[WHEEL_VELOCITY] * m[DEFLECTION_VELOCITY]
-
-
-@numba.njit(inline="always")
-def _groundhook_demand(m, p):
-    wheel = m[WHEEL_VELOCITY]
-    velocity = m[DEFLECTION_VELOCITY]
-    if wheel * velocity >= 0.0:
-        return 0.0
-    return coefficient_demand(-p[0] * wheel / velocity, m)
 
 
 @numba.njit(inline="always")
@@ -76,13 +59,10 @@ def _hybrid_force_per_gain(m, p):
 
 
 @numba.njit(inline="always")
-def _hybrid_demand(m, p):
+def _hybrid_force(m, p):
     sigma = _hybrid_force_per_gain(m, p)
-    velocity = m[DEFLECTION_VELOCITY]
-    if sigma * velocity <= 0.0:
-        return 0.0
     gain = p[0] if p[0] > 0.0 else m[FIRM_LEVEL]
-    return coefficient_demand(gain * sigma / velocity, m)
+    return gain * sigma, sigma * m[DEFLECTION_VELOCITY] > 0.0
 
 
 @dataclass(frozen=True)
@@ -90,8 +70,6 @@ class _GainLaw(Controller):
     """A law with an on-off form (gain None) and a clipped continuous form (gain given)."""
 
     gain: float | None = None
-
-    parameter_count: ClassVar[int] = 1
 
     def __post_init__(self):
         if self.gain is not None:
@@ -108,8 +86,9 @@ class _GainLaw(Controller):
     def batch_fields(self):
         return () if self.gain is None else ("gain",)
 
-    def parameters(self, car):
-        return np.array([0.0 if self.gain is None else float(self.gain)])
+    def _gain(self):
+        """The continuous form's gain [N s/m] (0 for the on-off form, which reads none)."""
+        return 0.0 if self.gain is None else float(self.gain)
 
 
 @dataclass(frozen=True)
@@ -121,10 +100,15 @@ class Skyhook(_GainLaw):
     """
 
     switching: ClassVar = staticmethod(_skyhook_switching)
-    demand: ClassVar = staticmethod(_skyhook_demand)
+    clipped_force: ClassVar = staticmethod(linear_clipped_force)  # F = gain v_s
+    demand: ClassVar = staticmethod(linear_clipped_demand)
     reads: ClassVar[tuple[str, ...]] = ("suspension_velocity", "body_velocity")
     switching_unit: ClassVar[str] = "m^2/s^2"
     citation: ClassVar[str] = "Karnopp, Crosby & Harwood 1974, J. Eng. Ind. 96(2)"
+    parameter_count: ClassVar[int] = 4
+
+    def parameters(self, car):
+        return linear_gains(body_velocity=self._gain())
 
 
 @dataclass(frozen=True)
@@ -136,10 +120,15 @@ class Groundhook(_GainLaw):
     """
 
     switching: ClassVar = staticmethod(_groundhook_switching)
-    demand: ClassVar = staticmethod(_groundhook_demand)
+    clipped_force: ClassVar = staticmethod(linear_clipped_force)  # F = -gain v_us
+    demand: ClassVar = staticmethod(linear_clipped_demand)
     reads: ClassVar[tuple[str, ...]] = ("suspension_velocity", "wheel_velocity")
     switching_unit: ClassVar[str] = "m^2/s^2"
     citation: ClassVar[str] = "Valasek, Novak, Sika & Vaculin 1997, Veh. Syst. Dyn. 27(5-6)"
+    parameter_count: ClassVar[int] = 4
+
+    def parameters(self, car):
+        return linear_gains(wheel_velocity=-self._gain())
 
 
 @dataclass(frozen=True)
@@ -154,7 +143,8 @@ class HybridHook(_GainLaw):
 
     alpha: float = 0.5
 
-    demand: ClassVar = staticmethod(_hybrid_demand)
+    clipped_force: ClassVar = staticmethod(_hybrid_force)
+    demand: ClassVar = staticmethod(clipped_law_demand(_hybrid_force))
     reads: ClassVar[tuple[str, ...]] = ("suspension_velocity", "body_velocity", "wheel_velocity")
     switching_unit: ClassVar[str] = "m^2/s^2"
     citation: ClassVar[str] = "Goncalves & Ahmadian 2003, Shock Vib. 10(1)"

@@ -34,8 +34,8 @@ from .._validation import check_number, check_shapes
 from ..exceptions import ParameterError
 from .base import Controller
 from .measurements import (
-    BODY_VELOCITY, DEFLECTION, DEFLECTION_VELOCITY, TYRE_DEFLECTION, WHEEL_VELOCITY,
-    coefficient_demand,
+    BODY_VELOCITY, DEFLECTION, TYRE_DEFLECTION, WHEEL_VELOCITY,
+    coefficient_demand, linear_clipped_demand, linear_clipped_force,
 )
 
 
@@ -100,15 +100,6 @@ def _optimal_force(m, p):
 
 
 @numba.njit(inline="always")
-def _clipped_demand(m, p):
-    force = _optimal_force(m, p)
-    velocity = m[DEFLECTION_VELOCITY]
-    if force * velocity >= 0.0:
-        return 0.0
-    return coefficient_demand(-force / velocity, m)
-
-
-@numba.njit(inline="always")
 def _active_demand(m, p):
     return coefficient_demand(_optimal_force(m, p), m)  # levels: -max_force and +max_force
 
@@ -162,7 +153,9 @@ class ClippedLQR(_LQR):
     """Clipped-optimal semi-active law: the LQR force where the damper can realise it
     (u* v_def < 0), as a clipped coefficient; soft elsewhere. Weights as in ``_LQR``."""
 
-    demand: ClassVar = staticmethod(_clipped_demand)
+    # the clipped force is minus the LQR force: F = K x with the gains K of ``design``
+    clipped_force: ClassVar = staticmethod(linear_clipped_force)
+    demand: ClassVar = staticmethod(linear_clipped_demand)
     citation: ClassVar[str] = "Tseng & Hedrick 1994, Veh. Syst. Dyn. 23(1)"
 
 

@@ -17,6 +17,7 @@ a demand with ``coefficient_demand``.
 from __future__ import annotations
 
 import numba
+import numpy as np
 
 MEASUREMENTS: dict[str, tuple[str, str]] = {
     "suspension_deflection": ("m", "body minus wheel displacement from the calibrated neutral "
@@ -81,3 +82,47 @@ def coefficient_demand(coefficient, m):
         return 1.0 if coefficient > soft else 0.0
     u = (coefficient - soft) / (firm - soft)
     return min(max(u, 0.0), 1.0)
+
+
+@numba.njit(inline="always")
+def clipped_demand(asked, m):
+    """Demand of a clipped continuous law from its ``clipped_force`` (F [N], possible [bool]):
+    the coefficient F / v_def [N s/m] through ``coefficient_demand`` where the damper can give
+    it (``possible``: F v_def > 0, a semi-active damper only resists), else the softest
+    setting, 0."""
+    force, possible = asked
+    if not possible:
+        return 0.0
+    return coefficient_demand(force / m[DEFLECTION_VELOCITY], m)
+
+
+def clipped_law_demand(force_rule):
+    """The ``demand(m, p)`` of a clipped continuous law whose ``clipped_force`` is the compiled
+    ``force_rule(m, p)``: ``clipped_demand`` of it, the one rule every such law shares."""
+
+    @numba.njit(inline="always")
+    def demand(m, p):
+        return clipped_demand(force_rule(m, p), m)
+
+    return demand
+
+
+@numba.njit(inline="always")
+def linear_clipped_force(m, p):
+    """The clipped force of a linear feedback law (skyhook, groundhook, power-driven, clipped
+    LQR): F = p0 z_def + p1 v_s + p2 z_tyre + p3 v_us [N] from its four gains p [N/m, N s/m,
+    N/m, N s/m], possible where F v_def > 0. A gain of 0 adds an exact 0: a law with one gain
+    gets its one product, rounded once."""
+    force = (p[0] * m[DEFLECTION] + p[1] * m[BODY_VELOCITY] + p[2] * m[TYRE_DEFLECTION]
+             + p[3] * m[WHEEL_VELOCITY])
+    return force, force * m[DEFLECTION_VELOCITY] > 0.0
+
+
+linear_clipped_demand = clipped_law_demand(linear_clipped_force)
+"""The demand of every linear clipped law, one compiled function: their kernels are one."""
+
+
+def linear_gains(deflection=0.0, body_velocity=0.0, tyre_deflection=0.0, wheel_velocity=0.0):
+    """The parameter vector of a linear clipped law: its gains on z_def [N/m], v_s [N s/m],
+    z_tyre [N/m] and v_us [N s/m] (``linear_clipped_force``)."""
+    return np.array([deflection, body_velocity, tyre_deflection, wheel_velocity], dtype=float)

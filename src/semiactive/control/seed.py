@@ -16,11 +16,12 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numba
-import numpy as np
 
 from .._validation import check_number
 from .base import Controller
-from .measurements import DEFLECTION, DEFLECTION_VELOCITY, coefficient_demand
+from .measurements import (
+    DEFLECTION, DEFLECTION_VELOCITY, linear_clipped_demand, linear_clipped_force, linear_gains,
+)
 
 
 @numba.njit(inline="always")
@@ -53,15 +54,6 @@ class SignSwitching(Controller):
     parameter_count: ClassVar[int] = 0
 
 
-@numba.njit(inline="always")
-def _power_driven(m, p):
-    deflection = m[DEFLECTION]
-    velocity = m[DEFLECTION_VELOCITY]
-    if deflection * velocity >= 0.0:
-        return 0.0
-    return coefficient_demand(-p[0] * deflection / velocity, m)
-
-
 @dataclass(frozen=True)
 class PowerDriven(Controller):
     """Continuous power-driven damper (Alanoly & Sankar 1987; Morselli & Zanasi 2008): the
@@ -75,11 +67,12 @@ class PowerDriven(Controller):
 
     stiffness: float | None = None
 
-    demand: ClassVar = staticmethod(_power_driven)
+    clipped_force: ClassVar = staticmethod(linear_clipped_force)  # F = -k z_def
+    demand: ClassVar = staticmethod(linear_clipped_demand)
     reads: ClassVar[tuple[str, ...]] = ("suspension_deflection", "suspension_velocity")
     citation: ClassVar[str] = ("Alanoly & Sankar 1987, J. Mech. Trans. Autom. Des. 109(2); "
                                "Morselli & Zanasi 2008, Control Eng. Pract. 16(11)")
-    parameter_count: ClassVar[int] = 1
+    parameter_count: ClassVar[int] = 4
 
     def __post_init__(self):
         if self.stiffness is not None:
@@ -94,4 +87,4 @@ class PowerDriven(Controller):
 
     def parameters(self, car):
         k = car.spring_stiffness if self.stiffness is None else self.stiffness
-        return np.array([float(k)])
+        return linear_gains(deflection=-float(k))

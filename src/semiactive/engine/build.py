@@ -74,20 +74,31 @@ def _import_line(cls, alias, key):
 
 
 def law_family(law_class, on_off) -> tuple:
-    """The laws whose rules one kernel holds, ``law_class`` among them: for an on-off law of
-    the library (``control.LAWS``) that declares its ``parameter_count``, the library's on-off
-    laws that declare theirs and share its need of the accelerations (``reads_acceleration``)
-    and its kind (semi-active or active); any other law is a family of one.
+    """The laws whose rules one kernel holds, ``law_class`` among them; a family of one for a
+    law outside the library (``control.LAWS``) or one that does not declare its
+    ``parameter_count``. Two kinds of family:
+
+    - on-off laws: the library's on-off laws that declare their ``parameter_count`` and share
+      the law's need of the accelerations (``reads_acceleration``) and its kind (semi-active or
+      active). Each lane computes every member's switching function and keeps its own case's
+      (branches the vectoriser turns into selects): a few multiplications each, nothing
+      against the step's hundreds of operations.
+    - clipped continuous laws: the library's laws with the same ``clipped_force`` function
+      (``measurements.linear_clipped_force``: skyhook, groundhook, power-driven, clipped LQR),
+      which differ only in their gains: one rule, no choice in the kernel.
 
     Why: every distinct kernel costs seconds of compilation, and `make paper` needed 13 of
-    them, one per (law, damper) pair it runs. Each lane of a family's kernel computes every
-    law of the family and keeps its own case's (branches the vectoriser turns into selects):
-    an on-off law's switching function is a few multiplications, nothing against the step's
-    hundreds of operations. A continuous law is not shared: its demand carries branches and a
-    division, and with three or more such demands in one lane loop LLVM left the loop scalar,
-    4.4x slower than the law's own kernel (docs/engine.md)."""
-    if not on_off or law_class not in LAWS or law_class.parameter_count is None:
+    them, one per (law, damper) pair it runs. Continuous laws with different rules are not
+    shared: with three or more demands, each with its branches and its division, LLVM left the
+    lane loop scalar, 4.4x slower than the law's own kernel; with every clipped rule computed
+    and one division, the lanes vectorised but ran at 0.72 of the law's own kernel
+    (docs/engine.md)."""
+    if law_class not in LAWS or law_class.parameter_count is None:
         return (law_class,)
+    if not on_off:
+        rule = law_class.clipped_force
+        return tuple(cls for cls in LAWS if rule is not None and cls.clipped_force is rule
+                     and cls.parameter_count is not None) or (law_class,)
 
     def kind(cls):
         return reads_acceleration(cls), cls.active
@@ -96,13 +107,19 @@ def law_family(law_class, on_off) -> tuple:
                  and cls.parameter_count is not None and kind(cls) == kind(law_class))
 
 
+def _chooses(family, on_off) -> bool:
+    """Whether ``family``'s kernel picks each case's rule by an index in its law vector (an
+    on-off family of several laws) rather than running the one rule its laws share."""
+    return on_off and len(family) > 1
+
+
 def law_vector(law_class, on_off, parameters):
     """The law argument of ``law_class``'s kernel from the cases' law vectors ``parameters``
     (..., n_p): as they are for a family of one; for a family (``law_family``), padded with
     zeros to the family's longest vector and ended by the law's index in its family, which
     picks each case's law in the kernel."""
     family = law_family(law_class, on_off)
-    if len(family) == 1:
+    if not _chooses(family, on_off):
         return parameters
     count = law_class.parameter_count
     if parameters.shape[-1] != max(count, 1):  # a library law breaking its own declaration
@@ -115,12 +132,12 @@ def law_vector(law_class, on_off, parameters):
     return vector
 
 
-def _law_lines(family, key):
+def _law_lines(family, on_off, key):
     """The lines binding ``law_switching`` and ``law_demand`` to the rule of the family's
-    law: for a family of one its own functions; for several (on-off laws), a switching
-    function that computes the case's law by the index that ends its vector
-    (``law_vector``)."""
-    if len(family) == 1:
+    law: its first law's functions where every case runs the one rule (a family of one, a
+    clipped family); for an on-off family, a switching function that computes the case's law
+    by the index that ends its vector (``law_vector``)."""
+    if not _chooses(family, on_off):
         return [*_import_line(family[0], "_Law", f"{key}:law").split("\n"),
                 "law_switching = _Law.switching if _Law.switching is not None else _Law.demand",
                 "law_demand = _Law.demand if _Law.demand is not None else _Law.switching"]
@@ -143,7 +160,7 @@ def _header(family, on_off, damper_class, key):
         f"({'on-off' if on_off else 'continuous'}) and the damper {damper}",
         f"# sources: law {', '.join(fingerprint(cls) for cls in family)}, "
         f"damper {fingerprint(damper_class)}",
-        *_law_lines(family, key),
+        *_law_lines(family, on_off, key),
         *_import_line(damper_class, "_Damper", f"{key}:damper").split("\n"),
         f"LAW_ON_OFF = {bool(on_off)}",
         f"LAW_READS_ACCELERATION = {reads_acceleration(family[0])}",
