@@ -11,6 +11,7 @@ which then import the package again).
 
 from __future__ import annotations
 
+import importlib
 import os
 import warnings
 
@@ -45,3 +46,39 @@ def submit(function, *args):
         return pool().submit(function, *args)
     except Exception:
         return None
+
+
+def start() -> None:
+    """Start the pool's processes now, each importing the package's engine, and return at
+    once: the work submitted next (a cold run's first compilations) then finds them ready
+    instead of waiting the seconds a fresh process takes to import numba and the package."""
+    for _ in range(cores()):
+        submit(_import_engine)
+
+
+def _import_engine() -> None:
+    """In a worker: import what compiling a kernel needs."""
+    importlib.import_module("semiactive.engine.build")
+
+
+def run_all(jobs: list, processes: int | None = None) -> list:
+    """The results of ``jobs`` (function, positional arguments), in order, from the pool of
+    ``processes`` workers (None: ``cores()``), this process taking its share: while it would
+    wait it runs, from the last job back, each job no worker has started yet (a pool busy
+    compiling a cold run's kernels leaves them queued). Where no pool starts, all run here."""
+    try:
+        executor = pool(processes)
+    except Exception:
+        executor = None
+    futures = [None if executor is None else executor.submit(function, *args)
+               for function, args in jobs]
+    results = [None] * len(jobs)
+    for i in reversed(range(len(jobs))):
+        future = futures[i]
+        if future is None or future.cancel():  # not started by a worker: run it here
+            function, args = jobs[i]
+            results[i] = function(*args)
+    for i, future in enumerate(futures):
+        if future is not None and not future.cancelled():
+            results[i] = future.result()
+    return results

@@ -142,7 +142,7 @@ def compile_ahead(car, damper, controller, road, **options) -> None:
                          load=build.compile_ahead)
     else:
         fast.prepare(batching.plan(car, damper, controller, road, **options),
-                     load=build.compile_ahead)
+                     load=build.compile_ahead, maps=False)
 
 
 def _chambered(damper) -> bool:

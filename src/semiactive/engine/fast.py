@@ -125,9 +125,12 @@ def streamed_metrics(metrics):
     return summary_keys(True) if tuple(metrics) == summary_keys(False) else tuple(metrics)
 
 
-def prepare(plan: RunPlan, block: int = build.BLOCK, load=build.compiled):
+def prepare(plan: RunPlan, block: int = build.BLOCK, load=build.compiled, maps: bool = True):
     """(the compiled kernel, its arguments, (histories, summary, flags) outputs) of the batch:
-    everything but the call itself; the summary has a column per ``streamed_metrics``."""
+    everything but the call itself; the summary has a column per ``streamed_metrics``.
+    ``maps`` False gives zeros for the exact maps, of their shape: the arguments' types, all a
+    compilation needs (``simulate.compile_ahead``), without the matrix exponentials, whose
+    own compilation would hold a cold run's first kernels back by seconds."""
     n = plan.n_cases
     samples = plan.time.size
     road_z, road_v, road_of_case = road_table(plan)
@@ -141,7 +144,9 @@ def prepare(plan: RunPlan, block: int = build.BLOCK, load=build.compiled):
     arguments = (plan.car_values, laws, plan.control,
                  np.array([plan.period_steps, plan.delay_steps], dtype=np.int64), plan.sensing,
                  plan.damper_parameters, plan.tables, plan.table_of_case, plan.levels,
-                 plan.time_constant, _exact_maps(plan), road_z, road_v, road_of_case,
+                 plan.time_constant,
+                 _exact_maps(plan) if maps else np.zeros((n, 2, 32)), road_z, road_v,
+                 road_of_case,
                  plan.initial_state, keep_indices(plan.keep), histories, summary, flags,
                  pad_sections(plan.sos), plan.static_load, plan.dt, plan.warm_steps,
                  *lane_cases(plan.table_of_case, block))

@@ -7,7 +7,7 @@ import pathlib
 import time
 from dataclasses import asdict
 
-from .. import __version__, plotting
+from .. import __version__, _workers, plotting
 from ..progress import Progress
 from ..studies import compare
 from ..studies import goszczak2020 as study
@@ -86,9 +86,11 @@ def write_paper(out_dir, settings: study.SeedSettings | None = None,
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     # every part's kernels, in the order the parts need them, compiled by worker processes
-    # (one per core) while the parts run: a cold run's compilation then overlaps itself. The
-    # parts run in the order that needs the fewest kernels first (the ride study and the
-    # hysteresis study use only the first two), not in the report's order
+    # (one per core, started first: they import the package while these plans are made) while
+    # the parts run: a cold run's compilation then overlaps itself. The parts run in the order
+    # that needs the fewest kernels first (the ride study and the hysteresis study use only
+    # the first two), not in the report's order
+    _workers.start()
     study.compile_ahead(settings)
     compare.compile_ahead(comparison)
     hydraulic_seed.compile_ahead(settings)

@@ -544,12 +544,11 @@ def reference_branch_end(car, damper, law, branch: str, candidates: list,
 def run_jobs(jobs: list, processes: int) -> list:
     """The results of ``jobs`` (function, positional arguments), in order: in this process
     when ``processes`` is 1 or there is one job, else in the package's pool of that many
-    worker processes (``semiactive._workers``), in the order given: the longest jobs
-    first."""
+    worker processes and this one (``semiactive._workers.run_all``), the workers taking them
+    in the order given (the longest jobs first) and this process from the other end."""
     if processes == 1 or len(jobs) <= 1:
         return [function(*args) for function, args in jobs]
-    futures = [_workers.pool(processes).submit(function, *args) for function, args in jobs]
-    return [future.result() for future in futures]
+    return _workers.run_all(jobs, processes)
 
 
 @dataclass(frozen=True)
