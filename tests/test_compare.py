@@ -321,15 +321,17 @@ def test_the_reference_jobs_run_in_processes_from_a_script_without_a_main_guard(
     start itself again in the worker processes."""
     script = tmp_path / "study.py"
     script.write_text("import math, os\n"
+                      "from semiactive import _workers\n"
                       "from semiactive.studies import compare_hysteresis as hy\n"
                       "print('started', flush=True)\n"
-                      "jobs = [(os.getpid, ())] * 2 + [(math.sqrt, (9.0,))]\n"
-                      "pids = hy.run_jobs(jobs, 2)\n"
-                      "print(pids[-1], os.getpid() not in pids[:2])\n")
+                      "worker = _workers.pool(2).submit(os.getpid).result()\n"
+                      "jobs = [(math.sqrt, (9.0,)), (math.sqrt, (16.0,)), (abs, (-2,))]\n"
+                      "print(*hy.run_jobs(jobs, 2), worker != os.getpid())\n")
     done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
                           timeout=300)
     assert done.returncode == 0, done.stderr
-    assert done.stdout.split() == ["started", "3.0", "True"]
+    # "started" once: no worker ran the script again; the jobs' results in their order
+    assert done.stdout.split() == ["started", "3.0", "4.0", "2", "True"]
 
 
 def test_the_reference_runs_give_the_same_results_in_one_process_or_several():
