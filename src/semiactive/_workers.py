@@ -38,14 +38,20 @@ def pool(processes: int | None = None):
     return loky.get_reusable_executor(max_workers=processes or cores())
 
 
-def submit(function, *args):
-    """The future of ``function(*args)`` in the pool, or None where no pool starts (a daemonic
-    process, such as some cluster workers, may not start processes): the caller then runs it
-    itself."""
+def _submit(processes, function, args):
+    """The future of ``function(*args)`` in the pool of ``processes`` workers (None:
+    ``cores()``), or None where no pool starts (a daemonic process, such as some cluster
+    workers, may not start processes): the caller then runs it itself."""
     try:
-        return pool().submit(function, *args)
+        return pool(processes).submit(function, *args)
     except Exception:
         return None
+
+
+def submit(function, *args):
+    """The future of ``function(*args)`` in the pool, or None where no pool starts
+    (``_submit``): the caller then runs it itself."""
+    return _submit(None, function, args)
 
 
 def start() -> None:
@@ -66,12 +72,7 @@ def run_all(jobs: list, processes: int | None = None) -> list:
     ``processes`` workers (None: ``cores()``), this process taking its share: while it would
     wait it runs, from the last job back, each job no worker has started yet (a pool busy
     compiling a cold run's kernels leaves them queued). Where no pool starts, all run here."""
-    try:
-        executor = pool(processes)
-    except Exception:
-        executor = None
-    futures = [None if executor is None else executor.submit(function, *args)
-               for function, args in jobs]
+    futures = [_submit(processes, function, args) for function, args in jobs]
     results = [None] * len(jobs)
     for i in reversed(range(len(jobs))):
         future = futures[i]

@@ -358,10 +358,11 @@ def check_step(combos, dt, integrator, damper):
     checks (|Im lambda| <= |lambda| <= the bound), and the worst combination of a failing
     check is always among the computed ones, so the verdict and the message are those of
     every combination's eigenvalues."""
-    limit = 2 * np.pi / (SAMPLES_PER_PERIOD * dt)  # |Im lambda| the oscillation check allows
+    largest_rate = 2 * np.pi / (SAMPLES_PER_PERIOD * dt)  # |Im lambda| the checks allow [1/s]
     if integrator == RK4:
-        limit = min(limit, RK4_STABILITY_LIMIT / dt)
-    combos = combos[~(eigenvalue_bound(*combos.T) <= limit)]  # a NaN bound is computed too
+        largest_rate = min(largest_rate, RK4_STABILITY_LIMIT / dt)
+    # a NaN bound is computed too
+    combos = combos[~(eigenvalue_bound(*combos.T) <= largest_rate)]
     if combos.shape[0] == 0:
         return
     lam = eigenvalues(*combos.T)

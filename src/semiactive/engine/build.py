@@ -97,8 +97,10 @@ def law_family(law_class, on_off) -> tuple:
         return (law_class,)
     if not on_off:
         rule = law_class.clipped_force
-        return tuple(cls for cls in LAWS if rule is not None and cls.clipped_force is rule
-                     and cls.parameter_count is not None) or (law_class,)
+        if rule is None:
+            return (law_class,)
+        return tuple(cls for cls in LAWS if cls.clipped_force is rule
+                     and cls.parameter_count is not None)
 
     def kind(cls):
         return reads_acceleration(cls), cls.active
@@ -398,9 +400,8 @@ def kernel(law_class, on_off, damper_class, integrator, metrics, n_p, n_q, block
 
 @functools.lru_cache(maxsize=None)
 def _family_kernel(family, on_off, damper_class, integrator, metrics, n_p, n_q, block):
-    variant = hashlib.sha256(repr((integrator, metrics, n_p, n_q, block, CHUNK)).encode())
-    name = "_".join(["kernel", _family_identifier(family), "onoff" if on_off else "continuous",
-                     _identifier(damper_class), variant.hexdigest()[:12]])
+    name = _module_name("kernel", family, on_off, damper_class,
+                        (integrator, metrics, n_p, n_q, block, CHUNK))
     text = source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block, name)
     return BatchKernel(_load(name, text).run_block, block)
 
@@ -418,13 +419,19 @@ def vehicle_kernel(law_class, on_off, damper_class, metrics, n_p, n_q, n_body, n
 @functools.lru_cache(maxsize=None)
 def _family_vehicle_kernel(family, on_off, damper_class, metrics, n_p, n_q, n_body, n_corners,
                            block):
-    variant = hashlib.sha256(repr((metrics, n_p, n_q, n_body, n_corners, block,
-                                   CHUNK)).encode())
-    name = "_".join(["vehicle", _family_identifier(family), "onoff" if on_off else "continuous",
-                     _identifier(damper_class), variant.hexdigest()[:12]])
+    name = _module_name("vehicle", family, on_off, damper_class,
+                        (metrics, n_p, n_q, n_body, n_corners, block, CHUNK))
     text = vehicle_source(family, on_off, damper_class, metrics, n_p, n_q, n_body,
                           n_corners, block, name)
     return BatchKernel(_load(name, text).run_block, block)
+
+
+def _module_name(kind, family, on_off, damper_class, variant):
+    """The generated module's name: its ``kind`` of kernel, law family, form and damper, and a
+    digest of the ``variant`` tuple (what else its text depends on)."""
+    digest = hashlib.sha256(repr(variant).encode()).hexdigest()[:12]
+    return "_".join([kind, _family_identifier(family), "onoff" if on_off else "continuous",
+                     _identifier(damper_class), digest])
 
 
 def _load(name, text):
