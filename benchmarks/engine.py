@@ -126,15 +126,19 @@ def bench_roads_and_dampers():
     shared, _ = _kernel(car, damper, law, sa.roads.Chirp(), ["body_acceleration_rms"])
     own, _ = _kernel(car, damper, law, sa.roads.Chirp(amplitude=np.linspace(0.02, 0.05, n)),
                      ["body_acceleration_rms"])
-    hydraulic, _ = _kernel(car, sa.dampers.Hydraulic(critical_flow_number=1e6), law,
-                           sa.roads.Chirp(), ["body_acceleration_rms"])
     seed_default, _ = _kernel(car, damper, law, sa.roads.Chirp(), None)
-    hydraulic_default, _ = _kernel(car, sa.dampers.Hydraulic(critical_flow_number=1e6), law,
-                                   sa.roads.Chirp(), None)
-    return {
+    out = {
         "name": "2,000 chirp cases x 10 s at 1 ms, kernel calls alone (paired; 1 = as fast)",
         "per-case roads rate / shared road rate": paired(shared, own, pairs=5)[0],
-        "Hydraulic rate / TwoState rate, RMS only": paired(shared, hydraulic, pairs=3)[0],
-        "Hydraulic rate / TwoState rate, default summary": paired(seed_default,
-                                                                  hydraulic_default, pairs=3)[0],
     }
+    # the seed's damper (critical flow number 1e6) runs on the near-laminar series; Amesim's
+    # default (1000) on the table
+    for label, number in (("", 1e6), (" (critical flow number 1000: the table)", 1e3)):
+        hydraulic = sa.dampers.Hydraulic(critical_flow_number=number)
+        rms, _ = _kernel(car, hydraulic, law, sa.roads.Chirp(), ["body_acceleration_rms"])
+        default, _ = _kernel(car, hydraulic, law, sa.roads.Chirp(), None)
+        out[f"Hydraulic{label} rate / TwoState rate, RMS only"] = paired(shared, rms,
+                                                                         pairs=3)[0]
+        out[f"Hydraulic{label} rate / TwoState rate, default summary"] = paired(
+            seed_default, default, pairs=3)[0]
+    return out

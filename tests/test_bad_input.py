@@ -298,10 +298,10 @@ def test_a_law_whose_demand_acts_once_warns_and_fails_when_strict():
 def test_an_extrapolated_hydraulic_run_warns_once_and_fails_when_strict():
     damper = sa.dampers.Hydraulic(max_speed=0.05)
     args = (CAR, damper, sa.control.SignSwitching(), sa.roads.Chirp())
-    with pytest.warns(SemiactiveWarning, match="left the force table") as record:
+    with pytest.warns(SemiactiveWarning, match="left the speed range of its force") as record:
         sa.simulate(*args, duration=2.0, dt=5e-4, signals=[])
     assert len(record) == 1
-    with pytest.raises(SimulationError, match="left the force table"):
+    with pytest.raises(SimulationError, match="left the speed range of its force"):
         sa.simulate(*args, duration=2.0, dt=5e-4, signals=[], strict=True)
 
 

@@ -42,6 +42,11 @@ CASES = {
     # its table's force runs in lane loops of its own between the Runge-Kutta stages'
     "hydraulic damper, ADD": (sa.dampers.Hydraulic(max_speed=np.linspace(3.0, 6.0, N)),
                               sa.control.ADD(), SHARED_ROAD),
+    # near-laminar dampers (the series, one lane loop) and others (the table) in one batch:
+    # two kernels, each on its own cases' blocks
+    "hydraulic dampers of both forms": (
+        sa.dampers.Hydraulic(critical_flow_number=np.where(np.arange(N) % 3, 1e6, 1e3)),
+        sa.control.SignSwitching(), SHARED_ROAD),
 }
 
 

@@ -1,5 +1,5 @@
 """The compiled code is keyed on everything it compiles: an edit of a law, of the hydraulic
-table lookup the kernel inlines from another file, or of the summary table is seen by the
+force law the kernel inlines from another file, or of the summary table is seen by the
 next process (on a copy of the package, with its own cache directory); a kernel is compiled
 by a worker process and run from the cache; a second copy of the same source (a fresh clone
 or install) loads the kernels the first compiled; and a kernel loaded from the cache gives
@@ -110,9 +110,10 @@ def test_every_edit_is_seen_by_the_next_run(tmp_path):
     assert flipped["seed"] != pytest.approx(before["seed"], rel=1e-3)
     assert flipped["hydraulic"] != pytest.approx(before["hydraulic"], rel=1e-6)  # its law too
 
-    # a function the kernel inlines from another file: the hydraulic table lookup
-    _edit(copy / "hydraulics.py", "    return ((1.0 - s) * ((1.0 - t) * table[i0, j0]",
-          "    return 2.0 * ((1.0 - s) * ((1.0 - t) * table[i0, j0]")
+    # a function the kernel inlines from another file: the near-laminar series, which the
+    # seed's hydraulic damper (critical flow number 1e6) runs on
+    _edit(copy / "hydraulics.py", "    return (0.5 * density * active_area * active_area * inverse",
+          "    return (1.0 * density * active_area * active_area * inverse")
     doubled = _run(root, cache)
     assert doubled["hydraulic"] != pytest.approx(before["hydraulic"], rel=1e-3)
 

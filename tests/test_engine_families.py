@@ -24,6 +24,19 @@ class OwnPowerDriven(sa.control.PowerDriven):
     """The power-driven law outside the library: a family of one, its own kernel."""
 
 
+class OwnPassive(sa.control.Passive):
+    """The passive law as a user's law: no constant switching, a continuous kernel of its own."""
+
+    constant_switching = None
+
+
+class OwnLinear(sa.dampers.Linear):
+    """The linear damper in a kernel of its own (not the two-state one's)."""
+
+    def engine_form(self):
+        return type(self)
+
+
 def _instances(law_class):
     """Every form of ``law_class`` its tests give (the on-off and the continuous one)."""
     if issubclass(law_class, sa.control.Skyhook) or issubclass(law_class,
@@ -40,7 +53,10 @@ def test_every_library_law_declares_the_length_of_its_parameter_vector(law_class
 
 def test_the_on_off_laws_of_one_kind_and_the_linear_clipped_laws_share_families():
     on_off = build.law_family(sa.control.SignSwitching, True)
-    assert on_off == (sa.control.SignSwitching, sa.control.Skyhook, sa.control.Groundhook)
+    assert on_off == (sa.control.Passive, sa.control.SignSwitching, sa.control.Skyhook,
+                      sa.control.Groundhook)  # Passive by its constant switching function
+    assert build.kernel_on_off(sa.control.Passive, False)
+    assert not build.kernel_on_off(sa.control.HybridHook, False)
     assert build.law_family(sa.control.ADD, True) == (sa.control.ADD, sa.control.SkyhookADD)
     clipped = (sa.control.PowerDriven, sa.control.Skyhook, sa.control.Groundhook,
                sa.control.ClippedLQR)
@@ -124,4 +140,31 @@ def test_a_law_run_in_its_familys_kernel_gives_the_bits_of_its_own_kernel(own, l
     for key in alone.summary:
         np.testing.assert_array_equal(shared.summary[key], alone.summary[key], err_msg=key)
     for name in ("body_acceleration", "damping_demand"):
+        np.testing.assert_array_equal(shared[name], alone[name], err_msg=name)
+
+
+@pytest.mark.parametrize("damper", [
+    sa.dampers.TwoState(c_min=300.0, c_max=np.linspace(1500.0, 3000.0, N)),
+    sa.dampers.Hydraulic(critical_flow_number=1e6), sa.dampers.Hydraulic()],
+    ids=["TwoState", "Hydraulic, near-laminar", "Hydraulic, table"])
+def test_passive_in_its_dampers_on_off_kernel_gives_the_bits_of_its_own_kernel(damper):
+    road = sa.roads.Chirp()
+    options = dict(duration=2.0, dt=1e-3, signals=["body_acceleration", "damping_demand"])
+    alone = sa.simulate(CAR, damper, OwnPassive(rate_limit=20.0), road, **options)
+    shared = sa.simulate(CAR, damper, sa.control.Passive(rate_limit=20.0), road, **options)
+    for key in alone.summary:
+        np.testing.assert_array_equal(shared.summary[key], alone.summary[key], err_msg=key)
+    for name in ("body_acceleration", "damping_demand"):
+        np.testing.assert_array_equal(shared[name], alone[name], err_msg=name)
+
+
+def test_a_linear_damper_in_the_two_state_kernel_gives_the_bits_of_its_own_kernel():
+    road, law = sa.roads.Chirp(), sa.control.Passive()
+    coefficient = np.linspace(1000.0, 3000.0, N)
+    options = dict(duration=2.0, dt=1e-3, signals=["body_acceleration", "damper_force"])
+    alone = sa.simulate(CAR, OwnLinear(coefficient), law, road, **options)
+    shared = sa.simulate(CAR, sa.dampers.Linear(coefficient), law, road, **options)
+    for key in alone.summary:
+        np.testing.assert_array_equal(shared.summary[key], alone.summary[key], err_msg=key)
+    for name in ("body_acceleration", "damper_force"):
         np.testing.assert_array_equal(shared[name], alone[name], err_msg=name)

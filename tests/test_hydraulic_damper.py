@@ -87,12 +87,12 @@ def test_valve_opening_follows_its_first_order_lag(car):
 
 def test_table_overrun_is_reported_and_strict_raises(car):
     damper = sa.dampers.Hydraulic(max_speed=0.5)
-    with pytest.warns(sa.SemiactiveWarning, match="left the force table") as warned:
+    with pytest.warns(sa.SemiactiveWarning, match="left the speed range of its force") as warned:
         result = sa.simulate(car, damper, sa.control.Passive(), sa.roads.Chirp(), signals=[])
     assert len(warned) == 1
     assert len(result.diagnostics) == 1
     assert "raise Hydraulic(max_speed=...)" in result.diagnostics[0]
-    with pytest.raises(sa.SimulationError, match="left the force table"):
+    with pytest.raises(sa.SimulationError, match="left the speed range of its force"):
         sa.simulate(car, damper, sa.control.Passive(), sa.roads.Chirp(), signals=[],
                     strict=True)
 
@@ -133,3 +133,32 @@ def test_batch_over_the_force_law_equals_single_runs(car):
                              sa.control.SignSwitching(), sa.roads.Chirp(), signals=[])
         assert batch.summary["body_acceleration_rms"][i] == \
             single.summary["body_acceleration_rms"][0]
+
+
+def _forms(damper, car):
+    from semiactive.engine import batch
+    plan = batch.plan(car, damper, sa.control.SignSwitching(), sa.roads.Chirp(), duration=0.1,
+                      dt=1e-3, signals=[], integrator="auto", initial_state=None,
+                      comfort_weighting="Wk")
+    return [form.__name__ for form in plan.damper_forms], plan
+
+
+def test_engine_runs_a_near_laminar_damper_by_its_series_and_others_by_the_table(car):
+    assert _forms(sa.dampers.Hydraulic(critical_flow_number=1e6), car)[0] == [
+        "NearLaminarHydraulic"]
+    assert _forms(sa.dampers.Hydraulic(), car)[0] == ["Hydraulic"]
+    names, plan = _forms(sa.dampers.Hydraulic(critical_flow_number=np.array([1e6, 1e3, 1e6])),
+                         car)
+    assert [names[f] for f in plan.form_of_table[plan.table_of_case]] == [
+        "NearLaminarHydraulic", "Hydraulic", "NearLaminarHydraulic"]
+
+
+def test_near_laminar_run_agrees_with_the_exact_valve_solve(car):
+    # no switching: the step's error is negligible, what is left is the force law's (the
+    # table's up to 0.6 %, the series' 2e-8); measured 4e-10 and 3e-9
+    damper = sa.dampers.Hydraulic(critical_flow_number=1e6)
+    fast = sa.simulate(car, damper, sa.control.Passive(), sa.roads.Chirp(), signals=[])
+    ref = sa.simulate(car, damper, sa.control.Passive(), sa.roads.Chirp(), signals=[],
+                      method="reference")
+    for key in ("body_acceleration_rms", "tyre_force_rms", "damper_force_rms"):
+        assert fast.summary[key][0] == pytest.approx(ref.summary[key][0], rel=1e-7), key

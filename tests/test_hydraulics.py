@@ -250,6 +250,45 @@ def test_table_out_of_range_holds_the_coefficient():
     assert h.table_force(table, 2.0, 1.0, -0.2) == h.table_force(table, 2.0, 1.0, 0.0)
 
 
+def _series_forces(velocity, opening, critical, leakage=0.0):
+    valve, bypass, fluid = seed_damper(critical)
+    sums = h.near_laminar_sums(valve, bypass, NU, CQ, critical)
+    return np.array([v * h.near_laminar_coefficient_kernel(v, k, AREA, RHO, leakage, *sums)
+                     for v, k in zip(velocity, opening)])
+
+
+@pytest.mark.parametrize("critical, bound", [(1e6, 1e-7), (3e5, 2e-5)])
+def test_near_laminar_series_against_the_exact_valve_solve(critical, bound):
+    valve, bypass, fluid = seed_damper(critical)
+    rng = np.random.default_rng(5)
+    velocity, opening = rng.uniform(-5.0, 5.0, 4000), rng.uniform(0, 1, 4000) ** 2
+    for leakage in (0.0, 0.05):
+        exact = h.hydraulic_damper_force(velocity, AREA, valve, bypass, opening, **fluid,
+                                         leakage_fraction=leakage)
+        series = _series_forces(velocity, opening, critical, leakage)
+        # measured 4.9e-9 (1e6) and 3.5e-6 (3e5); the table's bound is 6e-3
+        assert np.max(np.abs(series / exact - 1)) < bound
+    # at v = 0 the series is the laminar limit A^2 / (G_d + G_b(k)) exactly
+    laminar = h.equivalent_damping_coefficient(0.0, AREA, valve, bypass, opening[:50], **fluid)
+    sums = h.near_laminar_sums(valve, bypass, NU, CQ, critical)
+    at_rest = [h.near_laminar_coefficient_kernel(0.0, k, AREA, RHO, 0.0, *sums)
+               for k in opening[:50]]
+    np.testing.assert_allclose(at_rest, laminar, rtol=1e-13)
+
+
+@pytest.mark.parametrize("critical, near", [(1e6, True), (3e5, True), (1e5, False),
+                                            (1e4, False), (1e3, False)])
+def test_near_laminar_error_decides_and_bounds_random_points(critical, near):
+    valve, bypass, fluid = seed_damper(critical)
+    error = h.near_laminar_error(5.0, AREA, valve, bypass, **fluid)
+    assert (error <= h.NEAR_LAMINAR_TOLERANCE) == near
+    rng = np.random.default_rng(7)
+    velocity, opening = rng.uniform(-5.0, 5.0, 3000), rng.uniform(0, 1, 3000)
+    exact = h.hydraulic_damper_force(velocity, AREA, valve, bypass, opening, **fluid)
+    worst = np.max(np.abs(_series_forces(velocity, opening, critical) / exact - 1))
+    assert worst <= 1.01 * error  # the grid's speeds and openings bound every point
+
+
 def test_kernels_match_the_vectorised_api():
     valve, bypass, fluid = seed_damper(1000.0)
     args = (RHO, NU, CQ, 1000.0)

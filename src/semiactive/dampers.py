@@ -114,6 +114,13 @@ class Damper:
         """The 2-D table the compiled force reads (a placeholder for dampers without one)."""
         return _NO_TABLE
 
+    def engine_form(self) -> type:
+        """The damper class whose compiled laws the engine runs for this damper (scalar
+        fields): its own, or a subclass whose laws are cheaper where they hold for it
+        (``Hydraulic``). A batch whose distinct dampers differ in it runs one kernel per
+        form, each on its own cases, so that no case's result depends on the others'."""
+        return type(self)
+
     def out_of_range_message(self, q, n_cases, worst, share):
         """Diagnostic when ``out_of_range_law`` flagged samples: in ``n_cases`` cases, worst
         case ``worst`` (its vector ``q``) for the fraction ``share`` of its samples [-]."""
@@ -168,10 +175,16 @@ class Linear(Damper):
     def __post_init__(self):
         check_fields(self, {"coefficient": ("non_negative", "damping")})
 
-    vector_fields: ClassVar[tuple[str, ...]] = ("coefficient",)
+    vector_fields: ClassVar[tuple[str, ...]] = ("coefficient", "coefficient")
+    """The coefficient at both levels: ``TwoState``'s layout, whose kernel runs it."""
 
     def coefficient_range(self):
         return self.coefficient, self.coefficient
+
+    def engine_form(self) -> type:
+        """``TwoState``: a linear damper is a two-state one with equal levels (the same maps,
+        the same bits), so it shares that damper's kernels instead of compiling its own."""
+        return TwoState
 
 
 @numba.njit(inline="always")
@@ -281,9 +294,9 @@ class Active(Damper):
 
 SIZING_RULES = ("consistent", "turbulent")
 
-# layout of Hydraulic.vector()
+# layout of Hydraulic.vector(), the near-laminar series' eight sums last
 (_MAX_SPEED, _AREA, _VALVE, _BYPASS, _LEAKAGE, _DENSITY, _VISCOSITY, _CQ_MAX,
- _CRITICAL, _SPEED_SCALE) = range(10)
+ _CRITICAL, _SPEED_SCALE, _SERIES) = range(11)
 
 
 @numba.njit(inline="always")
@@ -312,6 +325,22 @@ def _hydraulic_coefficient(velocity, opening, q, table):
 @numba.njit(inline="always")
 def _hydraulic_out_of_range(velocity, q):
     return abs(velocity) > q[_MAX_SPEED]
+
+
+@numba.njit(inline="always")
+def _near_laminar_coefficient(velocity, opening, q, table):
+    # beyond max_speed c_eq is held, as the table holds its last row (the range rule); the
+    # opening clamped as the table clamps it
+    return hydraulics.near_laminar_coefficient_kernel(
+        min(abs(velocity), q[_MAX_SPEED]), min(max(opening, 0.0), 1.0), q[_AREA], q[_DENSITY],
+        q[_LEAKAGE],
+        q[_SERIES], q[_SERIES + 1], q[_SERIES + 2], q[_SERIES + 3], q[_SERIES + 4],
+        q[_SERIES + 5], q[_SERIES + 6], q[_SERIES + 7])
+
+
+@numba.njit(inline="always")
+def _near_laminar_force(velocity, opening, q, table):
+    return -velocity * _near_laminar_coefficient(velocity, opening, q, table)
 
 
 
@@ -481,13 +510,47 @@ class Hydraulic(Damper):
         return np.array([self.max_speed, area, valve, bypass, self.leakage_fraction,
                          self.density, self.kinematic_viscosity, self.max_flow_coefficient,
                          self.critical_flow_number,
-                         (hydraulics.TABLE_SPEED_POINTS - 1) / self.max_speed], dtype=float)
+                         (hydraulics.TABLE_SPEED_POINTS - 1) / self.max_speed,
+                         *hydraulics.near_laminar_sums(valve, bypass, self.kinematic_viscosity,
+                                                       self.max_flow_coefficient,
+                                                       self.critical_flow_number)],
+                        dtype=float)
 
     def lookup_table(self):
         return self.table()
 
+    def near_laminar(self) -> bool:
+        """Whether the near-laminar series gives this damper's force within
+        ``hydraulics.NEAR_LAMINAR_TOLERANCE`` of the exact valve solve up to ``max_speed``,
+        open and closed (scalar fields; ``hydraulics.near_laminar_error``)."""
+        area, valve, bypass = self._geometry()
+        return hydraulics.near_laminar_error(
+            self.max_speed, area, valve, bypass, *self._fluid(),
+            leakage_fraction=self.leakage_fraction) <= hydraulics.NEAR_LAMINAR_TOLERANCE
+
+    def engine_form(self) -> type:
+        """``NearLaminarHydraulic`` where the series holds (``near_laminar``), else the table's
+        ``Hydraulic`` (the chambers' solver does not read either)."""
+        return NearLaminarHydraulic if self.near_laminar() else Hydraulic
+
     def out_of_range_message(self, q, n_cases, worst, share):
-        return (f"hydraulic damper: the suspension speed left the force table (|v| > "
-                f"{q[_MAX_SPEED]:g} m/s) in {n_cases} case(s), worst case {worst} for "
-                f"{100 * share:.2f} % of its samples, where the force was extrapolated "
-                "linearly; raise Hydraulic(max_speed=...)")
+        return (f"hydraulic damper: the suspension speed left the speed range of its force "
+                f"law (the force table or the near-laminar series, |v| > {q[_MAX_SPEED]:g} "
+                f"m/s) in {n_cases} case(s), worst case {worst} for {100 * share:.2f} % of "
+                "its samples, where the force was extrapolated linearly; raise "
+                "Hydraulic(max_speed=...)")
+
+
+@dataclass(frozen=True)
+class NearLaminarHydraulic(Hydraulic):
+    """A ``Hydraulic`` damper computed by the tanh law's series about the laminar limit
+    (``hydraulics.near_laminar_coefficient_kernel``) instead of its table: what the engine runs
+    for a batch of dampers whose valves stay near-laminar over |v| <= max_speed (within
+    ``hydraulics.NEAR_LAMINAR_TOLERANCE`` of the exact solve; ``Hydraulic.engine_form``), as
+    the seed's with its critical flow number 1e6. Its force is arithmetic only, so the
+    Runge-Kutta step runs in one vector lane loop; the table's error (up to 0.6 %) is gone.
+    Beyond ``max_speed`` it holds c_eq as the table does (and the run flags it)."""
+
+    force_law: ClassVar = staticmethod(_near_laminar_force)
+    coefficient_law: ClassVar = staticmethod(_near_laminar_coefficient)
+    force_vectorises: ClassVar[bool] = True

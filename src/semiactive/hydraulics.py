@@ -35,6 +35,11 @@ name validates, then runs that kernel elementwise through a numba ufunc (numpy b
 In a loop, ``hydraulic_damper_force_kernel`` solves exactly (safeguarded Newton, ~0.1-0.2 us);
 ``table_force`` on a ``damping_table`` is a bilinear lookup, within 0.6 % on the seed damper. It
 never raises: out of the table it holds c_eq (force linear in v); the caller flags the range.
+Where both valves stay close to laminar over the whole speed range (a large critical flow
+number, as the seed's 1e6), ``near_laminar_coefficient_kernel`` gives c_eq in closed form, the
+tanh law's series about the laminar limit: within 2e-8 of the exact solve on the seed's damper,
+and plain arithmetic, so a kernel's lanes run it as vector code; ``near_laminar_error`` says
+where it holds (``NEAR_LAMINAR_TOLERANCE``).
 """
 
 from __future__ import annotations
@@ -234,6 +239,99 @@ def scaled_table_coefficient(table, speed_scale, speed, opening):
     i0, j0, one = np.uintp(i), np.uintp(j), np.uintp(1)
     return ((1.0 - s) * ((1.0 - t) * table[i0, j0] + t * table[i0, j0 + one])
             + s * ((1.0 - t) * table[i0 + one, j0] + t * table[i0 + one, j0 + one]))
+
+
+NEAR_LAMINAR_TOLERANCE = 1e-4
+"""Largest relative error of the near-laminar series (``near_laminar_coefficient_kernel``)
+against the exact valve solve, over |v| <= max_speed and every opening, for a damper to be
+computed by it instead of its table (``near_laminar_error``) [-]."""
+
+_TANH_SERIES = (1.0, 1.0 / 3.0, 2.0 / 15.0, 17.0 / 315.0)
+"""|coefficients| of tanh(x) / x = 1 - x^2/3 + 2 x^4/15 - 17 x^6/315 + ... [-]."""
+
+
+def _series_sums(diameter, kinematic_viscosity, max_flow_coefficient, critical_flow_number):
+    """(s_0, s_1, s_2, s_3) = t_n g a^(2n+1) of one orifice of ``diameter`` [m], with
+    g = Cq_max pi d^2 / 4 [m^2], a = 2 d / (nu lambda_crit) [s/m] and t_n the tanh series'
+    coefficients: its flow is g u tanh(a u) = sum_n (-1)^n s_n u^(2n+2) (u the jet speed),
+    s_n in [m^2 (s/m)^(2n+1)]. Plain arithmetic: runs on floats, arrays and in kernels."""
+    area = max_flow_coefficient * 0.25 * math.pi * diameter**2
+    rate = 2.0 * diameter / (kinematic_viscosity * critical_flow_number)
+    return (_TANH_SERIES[0] * area * rate, _TANH_SERIES[1] * area * rate**3,
+            _TANH_SERIES[2] * area * rate**5, _TANH_SERIES[3] * area * rate**7)
+
+
+def _near_laminar_coefficient(speed, opening, active_area, density, leakage_fraction,
+                              valve_0, valve_1, valve_2, valve_3,
+                              bypass_0, bypass_1, bypass_2, bypass_3):
+    """c_eq = F / |v| [N s/m] of the parallel valves from the tanh law's series about the
+    laminar limit: arithmetic only, on floats and arrays alike, and in compiled loops
+    (``near_laminar_coefficient_kernel``) as vector code.
+
+    With u the jet speed and w = u^2 = 2 dp / rho, the valves pass
+    Q = S_0 w - S_1 w^2 + S_2 w^3 - S_3 w^4 + ..., S_n = valve_n + bypass_n r^(2n+3), where
+    valve_n, bypass_n are ``_series_sums`` of the damping orifice and of the full-open bypass
+    and r = d_b(k) / d_b the bypass diameter ratio. The series reverted for w at Q = A |v| to
+    fourth order, y = Q / S_0, b_n = S_n / S_0:
+    w = y (1 + b_1 y + (2 b_1^2 - b_2) y^2 + (5 b_1^3 - 5 b_1 b_2 + b_3) y^3), and
+    F = A rho w / 2. At v = 0 it is the laminar A^2 / (G_d + G_b) exactly; its error grows
+    with the speed (near_laminar_error measures it).
+    speed : float - damper speed |v| (its sign is ignored) [m/s]
+    opening : float - bypass opening k in [0, 1] [-]
+    active_area : float - actuator area A [m^2]; density : float - oil density [kg/m^3]
+    leakage_fraction : float - bypass area fraction open at k = 0 [-]
+    valve_n, bypass_n : float - the sums s_n [m^2 (s/m)^(2n+1)]
+    """
+    w = leakage_fraction + (1.0 - leakage_fraction) * opening
+    r3 = w * np.sqrt(w)
+    r5 = r3 * w
+    r7 = r5 * w
+    inverse = 1.0 / (valve_0 + bypass_0 * r3)
+    b1 = (valve_1 + bypass_1 * r5) * inverse
+    b2 = (valve_2 + bypass_2 * r7) * inverse
+    b3 = (valve_3 + bypass_3 * r7 * w) * inverse
+    y = active_area * np.abs(speed) * inverse
+    return (0.5 * density * active_area * active_area * inverse
+            * (1.0 + y * (b1 + y * ((2.0 * b1 * b1 - b2)
+                                    + y * (b1 * (5.0 * b1 * b1 - 5.0 * b2) + b3)))))
+
+
+near_laminar_coefficient_kernel = numba.njit(cache=True)(_near_laminar_coefficient)
+
+
+def near_laminar_sums(damping_valve_diameter, bypass_diameter, kinematic_viscosity,
+                      max_flow_coefficient, critical_flow_number):
+    """The eight sums of ``near_laminar_coefficient_kernel`` (damping valve's s_0..s_3, then the
+    full-open bypass's) as a list [m^2 (s/m)^(2n+1)]; arguments as in
+    ``parallel_valve_pressure_drop`` [m], [m], [m^2/s], [-], [-] (floats or arrays)."""
+    fluid = (kinematic_viscosity, max_flow_coefficient, critical_flow_number)
+    return [*_series_sums(damping_valve_diameter, *fluid), *_series_sums(bypass_diameter, *fluid)]
+
+
+def near_laminar_error(max_speed, active_area, damping_valve_diameter, bypass_diameter,
+                       density=DAMPER_OIL_DENSITY,
+                       kinematic_viscosity=DAMPER_OIL_KINEMATIC_VISCOSITY,
+                       max_flow_coefficient=MAX_FLOW_COEFFICIENT,
+                       critical_flow_number=CRITICAL_FLOW_NUMBER, leakage_fraction=0.0):
+    """Largest relative error [-] of the near-laminar series' force against the exact valve
+    solve (``hydraulic_damper_force``) for one damper, over 40 speeds up to ``max_speed`` and
+    the table's 81 openings (uniform in sqrt k). The error is zero at v = 0 and grows with the
+    speed (the series' remainder, ~ (a u)^8), so the grid's last speed bounds it; between its
+    openings it varies smoothly (tests: random points stay within 1 % of the grid's value).
+
+    Arguments as in ``damping_table`` (one damper, scalars) [m/s], [m^2], [m], [m], [kg/m^3],
+    [m^2/s], [-], [-], [-].
+    """
+    speeds, openings = damping_table_grid(max_speed, 41, 81)
+    speeds, openings = speeds[1:, None], openings[None, :]
+    geometry = (active_area, damping_valve_diameter, bypass_diameter)
+    fluid = (density, kinematic_viscosity, max_flow_coefficient, critical_flow_number)
+    exact = hydraulic_damper_force(speeds, *geometry, openings, *fluid,
+                                   leakage_fraction=leakage_fraction)
+    series = speeds * _near_laminar_coefficient(
+        speeds, openings, active_area, density, leakage_fraction,
+        *near_laminar_sums(damping_valve_diameter, bypass_diameter, *fluid[1:]))
+    return float(np.max(np.abs(series / exact - 1.0)))
 
 
 @numba.njit(cache=True)

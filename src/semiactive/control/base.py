@@ -10,6 +10,10 @@ A law is one frozen dataclass whose class carries its compiled rule:
   the coefficient F / v_def [N s/m] where a semi-active damper can give it (``possible``, the
   law's F v_def > 0) and the softest setting elsewhere: its ``demand`` is then
   ``measurements.clipped_law_demand`` of it, and the library's clipped laws share one kernel;
+- ``constant_switching(m, p)`` for a law whose demand never changes (``Passive``): a
+  switching function of that demand's constant sign, so that the engine runs the law in its
+  damper's on-off family kernel instead of compiling one of its own (the same demand, the
+  same bits); the law stays what it is everywhere else;
 - ``parameters(car)``: the vector ``p`` for one case (scalar fields, one ``QuarterCar``);
 - ``parameter_count``: the length of that vector, the same for every instance; a library law
   (``LAWS``) declares it, so that its kernel is compiled once for the laws of its family
@@ -71,6 +75,7 @@ class Controller:
     switching: ClassVar = None
     demand: ClassVar = None
     clipped_force: ClassVar = None
+    constant_switching: ClassVar = None
     reads: ClassVar[tuple[str, ...]] = ()
     locatable: ClassVar[bool] = False
     switching_unit: ClassVar[str] = "-"

@@ -156,6 +156,8 @@ class RunPlan:
     control : (n, 2) hysteresis and largest demand change per control sample
     sensing : the Sensing vector at the control period
     damper_parameters : (n, n_q); tables : (n_tables, r, c); table_of_case : (n,)
+    damper_forms : the damper classes whose kernels run the batch (``Damper.engine_form``);
+        form_of_table : (n_tables,) the index of each table's cases' class among them
     levels : (n, 2) the damper's realised value at demand 0 and 1
     time_constant : (n,) [s]; initial_state : (n, 4); sos : comfort sections (m, 6)
     static_load : (n,) [N]; comfort_weighting : name or None
@@ -182,6 +184,8 @@ class RunPlan:
     damper_parameters: np.ndarray
     tables: np.ndarray
     table_of_case: np.ndarray
+    damper_forms: tuple[type, ...]
+    form_of_table: np.ndarray
     levels: np.ndarray
     time_constant: np.ndarray
     initial_state: np.ndarray
@@ -578,19 +582,24 @@ def comfort_filter(weighting, dt):
 
 
 def _damper_arrays(batch, damper):
-    """(vectors (n, n_q), tables (n_tables, r, c), table of each case (n,)) of the batch's
-    dampers: built field by field where the vector is just fields, else once per distinct
-    damper; a single placeholder table for dampers without one."""
+    """(vectors (n, n_q), tables (n_tables, r, c), table of each case (n,), the damper
+    classes the kernels run (``Damper.engine_form``), the index of each table's class) of the
+    batch's dampers: vectors built field by field where they are just fields, else once per
+    distinct damper; one table per distinct damper (the car kernels read it whatever the
+    form), a single placeholder table for dampers without one."""
     if damper.vector_fields is not None:
         vectors = batch.columns([getattr(damper, f) for f in damper.vector_fields])
     else:
         vectors = batch.per_case({"damper": damper}, lambda d: d.vector())
     if type(damper).lookup_table is Damper.lookup_table:
-        return (vectors, damper.lookup_table()[None],
-                np.zeros(batch.size, dtype=np.int64))
+        return (vectors, damper.lookup_table()[None], np.zeros(batch.size, dtype=np.int64),
+                (damper.engine_form(),), np.zeros(1, dtype=np.int64))
     variants, table_of_case = batch.distinct({"damper": damper})
     tables = np.stack([d.lookup_table() for (d,) in variants])
-    return np.ascontiguousarray(vectors), np.ascontiguousarray(tables), table_of_case
+    forms = [d.engine_form() for (d,) in variants]
+    classes = tuple(dict.fromkeys(forms))
+    return (np.ascontiguousarray(vectors), np.ascontiguousarray(tables), table_of_case,
+            classes, np.array([classes.index(form) for form in forms], dtype=np.int64))
 
 
 def plan(car, damper, controller, road, *, duration, dt, signals, integrator, initial_state,
@@ -621,7 +630,8 @@ def plan(car, damper, controller, road, *, duration, dt, signals, integrator, in
                                     lambda c, law: law.parameters(c))
     if law_parameters.ndim == 1 or law_parameters.shape[1] == 0:
         law_parameters = np.zeros((batch.size, 1))
-    damper_parameters, tables, table_of_case = _damper_arrays(batch, damper)
+    damper_parameters, tables, table_of_case, damper_forms, form_of_table = _damper_arrays(
+        batch, damper)
     period = period_steps * dt
     max_change = (np.inf if controller.rate_limit is None
                   else controller.rate_limit * period)
@@ -636,6 +646,7 @@ def plan(car, damper, controller, road, *, duration, dt, signals, integrator, in
         law_parameters=law_parameters, control=np.ascontiguousarray(control),
         sensing=controller.sensing.vector(period), damper_parameters=damper_parameters,
         tables=tables, table_of_case=table_of_case.astype(np.int64),
+        damper_forms=damper_forms, form_of_table=form_of_table,
         levels=batch.columns(damper.levels()), time_constant=time_constant,
         initial_state=initial_states(start, batch, road), sos=sos,
         static_load=static_load, comfort_weighting=comfort_weighting,

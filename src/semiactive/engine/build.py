@@ -73,6 +73,21 @@ def _import_line(cls, alias, key):
     return f"from semiactive.engine.build import REGISTRY as _REGISTRY\n{alias} = _REGISTRY[{key!r}]"
 
 
+def switching_rule(law_class):
+    """The switching function an on-off kernel runs for ``law_class``: its own, or the
+    constant one of a law whose demand never changes (``Controller.constant_switching``);
+    None for a law that has neither."""
+    if law_class.switching is not None:
+        return law_class.switching
+    return law_class.constant_switching
+
+
+def kernel_on_off(law_class, on_off) -> bool:
+    """Whether the kernel runs ``law_class`` (on-off when ``on_off``) as an on-off law: an
+    on-off law, or a constant one, which then shares its damper's on-off family kernel."""
+    return bool(on_off) or law_class.constant_switching is not None
+
+
 def law_family(law_class, on_off) -> tuple:
     """The laws whose rules one kernel holds, ``law_class`` among them; a family of one for a
     law outside the library (``control.LAWS``) or one that does not declare its
@@ -105,7 +120,7 @@ def law_family(law_class, on_off) -> tuple:
     def kind(cls):
         return reads_acceleration(cls), cls.active
 
-    return tuple(cls for cls in LAWS if cls.switching is not None
+    return tuple(cls for cls in LAWS if switching_rule(cls) is not None
                  and cls.parameter_count is not None and kind(cls) == kind(law_class))
 
 
@@ -141,11 +156,14 @@ def _law_lines(family, on_off, key):
     by the index that ends its vector (``law_vector``)."""
     if not _chooses(family, on_off):
         return [*_import_line(family[0], "_Law", f"{key}:law").split("\n"),
-                "law_switching = _Law.switching if _Law.switching is not None else _Law.demand",
+                "law_switching = (_Law.switching if _Law.switching is not None else "
+                "_Law.constant_switching if _Law.constant_switching is not None else "
+                "_Law.demand)",
                 "law_demand = _Law.demand if _Law.demand is not None else _Law.switching"]
     where = max(cls.parameter_count for cls in family)
     lines = [_import_line(cls, f"_Law{j}", "") for j, cls in enumerate(family)]
-    lines += [f"_rule_{j} = _Law{j}.switching" for j in range(len(family))]
+    lines += [f"_rule_{j} = _Law{j}.switching if _Law{j}.switching is not None "
+              f"else _Law{j}.constant_switching" for j in range(len(family))]
     lines += ["", "", '@numba.njit(inline="always")', "def law_switching(m, p):",
               f"    which = p[{where}]  # the case's law: its index in the family"]
     for j in range(len(family) - 1):
@@ -198,7 +216,9 @@ CHUNK = 32
 
 def reads_acceleration(law_class) -> bool:
     """Whether the kernel must give the law the accelerations at a control sample: when it
-    says it reads one, or says nothing (an empty ``reads``)."""
+    says it reads one, or says nothing (an empty ``reads``), unless its demand is constant."""
+    if law_class.constant_switching is not None:
+        return False
     return not law_class.reads or bool(set(law_class.reads) & ACCELERATIONS)
 
 

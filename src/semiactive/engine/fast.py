@@ -104,12 +104,13 @@ def road_table(plan: RunPlan):
     return np.ascontiguousarray(z), np.ascontiguousarray(vz), road_of_case
 
 
-def lane_cases(table_of_case, block):
+def lane_cases(table_of_case, block, tables=None):
     """(lane_case, lane_writes) of the kernel: the cases in order, in blocks of ``block``
     lanes whose cases share one table; a block that a table's cases do not fill repeats that
-    table's last case in lanes that do not write (int64 and bool arrays)."""
+    table's last case in lanes that do not write (int64 and bool arrays). ``tables`` (the
+    indices of some tables) keeps the cases of those only."""
     lanes, writes = [], []
-    for table in np.unique(table_of_case):
+    for table in np.unique(table_of_case) if tables is None else tables:
         cases = np.flatnonzero(table_of_case == table)
         fill = -cases.size % block
         lanes += [cases, np.full(fill, cases[-1])]
@@ -138,9 +139,8 @@ def prepare(plan: RunPlan, block: int = build.BLOCK, load=build.compiled, maps: 
     outputs = (np.empty((len(plan.keep), n, samples)), np.empty((n, len(metrics))),
                np.zeros((n, N_FLAGS), dtype=np.int64))
     histories, summary, flags = outputs
-    laws = build.law_vector(type(plan.controller), plan.on_off, plan.law_parameters)
-    kernel = build.kernel(type(plan.controller), plan.on_off, type(plan.damper), plan.integrator,
-                          metrics, laws.shape[1], plan.damper_parameters.shape[1], block)
+    on_off = build.kernel_on_off(type(plan.controller), plan.on_off)
+    laws = build.law_vector(type(plan.controller), on_off, plan.law_parameters)
     arguments = (plan.car_values, laws, plan.control,
                  np.array([plan.period_steps, plan.delay_steps], dtype=np.int64), plan.sensing,
                  plan.damper_parameters, plan.tables, plan.table_of_case, plan.levels,
@@ -148,9 +148,30 @@ def prepare(plan: RunPlan, block: int = build.BLOCK, load=build.compiled, maps: 
                  _exact_maps(plan) if maps else np.zeros((n, 2, 32)), road_z, road_v,
                  road_of_case,
                  plan.initial_state, keep_indices(plan.keep), histories, summary, flags,
-                 pad_sections(plan.sos), plan.static_load, plan.dt, plan.warm_steps,
-                 *lane_cases(plan.table_of_case, block))
-    return load(kernel, arguments), arguments, outputs
+                 pad_sections(plan.sos), plan.static_load, plan.dt, plan.warm_steps)
+    kernels = []
+    for f, form in enumerate(plan.damper_forms):
+        kernel = build.kernel(type(plan.controller), on_off, form, plan.integrator,
+                              metrics, laws.shape[1], plan.damper_parameters.shape[1], block)
+        lanes = lane_cases(plan.table_of_case, block, np.flatnonzero(plan.form_of_table == f)
+                           if len(plan.damper_forms) > 1 else None)
+        kernels.append((load(kernel, arguments + lanes), lanes))
+    if len(kernels) == 1:
+        return kernels[0][0], arguments + kernels[0][1], outputs
+    return _EachForm(kernels), arguments + kernels[0][1], outputs
+
+
+class _EachForm:
+    """The kernels of a batch whose dampers differ in their engine form (``RunPlan``): a call
+    runs each on its own cases' lanes, into the same outputs (the given lane arrays, the first
+    form's, are replaced by each kernel's own)."""
+
+    def __init__(self, kernels):
+        self.kernels = kernels
+
+    def __call__(self, *arguments):
+        for kernel, lanes in self.kernels:
+            kernel(*arguments[:-2], *lanes)
 
 
 def run(plan: RunPlan, block: int = build.BLOCK):

@@ -421,8 +421,9 @@ def prepare(plan: VehiclePlan, block: int = build.BLOCK, load=build.compiled):
                np.empty((n, n_corners, len(plan.metrics))), np.empty((n, len(BODY_METRICS))),
                np.zeros((n, n_corners, N_FLAGS), dtype=np.int64))
     first = plan.corners[0]
-    laws = build.law_vector(type(first.controller), plan.on_off, plan.law_parameters)
-    kernel = build.vehicle_kernel(type(first.controller), plan.on_off, type(first.damper),
+    on_off = build.kernel_on_off(type(first.controller), plan.on_off)
+    laws = build.law_vector(type(first.controller), on_off, plan.law_parameters)
+    kernel = build.vehicle_kernel(type(first.controller), on_off, type(first.damper),
                                   plan.metrics, laws.shape[2], plan.damper_parameters.shape[2],
                                   n_body, n_corners, block)
     _, group = batching.unique_rows([plan.table_of[:, j] for j in range(n_corners)])

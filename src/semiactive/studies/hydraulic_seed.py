@@ -210,12 +210,14 @@ def _inputs(settings: seed.SeedSettings):
 
 
 def compile_ahead(settings: seed.SeedSettings) -> None:
-    """Start compiling the kernels of the hydraulic runs in worker processes (the seed's
-    hydraulic damper passive and switched; its linear and ideal references are the seed
-    study's kernels)."""
+    """Start compiling the kernels of the hydraulic runs in worker processes: the seed's
+    hydraulic damper passive and switched (near-laminar: one kernel, Passive joins the on-off
+    laws' kernel) and at Amesim's default critical flow number (the table's kernel); its linear
+    and ideal references are the seed study's kernels."""
     car, chirp, _ = _inputs(settings)
-    for law in (sa.control.Passive(), sa.control.SignSwitching()):
-        start_compiling(car, seed_damper(), law, chirp, dt=settings.dt)
+    start_compiling(car, seed_damper(), sa.control.SignSwitching(), chirp, dt=settings.dt)
+    start_compiling(car, seed_damper(hydraulics.CRITICAL_FLOW_NUMBER), sa.control.Passive(),
+                    chirp, dt=settings.dt)
 
 
 def _run(car, damper, controller, road, settings, dt=None, signals=None):
