@@ -13,7 +13,11 @@ of control laws. Its contract, written once per class and called by every solver
   coefficient [N s/m];
 - ``vector()``: the flat parameter vector q of one damper (scalar fields), ``lookup_table()``
   its 2-D table (a placeholder when it has none), ``levels()`` what it realises at demand 0
-  and 1 in the unit a law commands (``control.measurements``).
+  and 1 in the unit a law commands (``control.measurements``);
+- ``engine_form()``: the class whose compiled laws the engine runs for a damper (itself by
+  default; ``Linear`` runs as ``TwoState``, a near-laminar ``Hydraulic`` as
+  ``NearLaminarHydraulic``), so that equal physics shares one kernel and a damper gets the
+  cheapest law that holds for it.
 
 These are plain numba functions; the engine compiles one kernel per (law, damper) pair
 (``engine.build``). A semi-active damper resists the motion, F v <= 0: it only dissipates.
@@ -83,8 +87,8 @@ class Damper:
     out_of_range_law: ClassVar = staticmethod(_always_in_range)
     force_vectorises: ClassVar[bool] = True
     """Whether ``force_law`` compiles to vector code across cases (arithmetic only): the
-    Runge-Kutta kernel then runs each step in one lane loop; False (a table lookup, whose
-    gathers stay scalar) gives the force lane loops of its own."""
+    Runge-Kutta kernel then runs each step in one lane loop; False (the hydraulic table's
+    lookup, whose gathers stay scalar) gives the force lane loops of its own."""
     range_fields: ClassVar[tuple[str, ...]] = ()
     """The fields that set ``coefficient_range`` most directly (named when the firmest
     coefficient makes the step too large)."""
@@ -367,8 +371,9 @@ class Hydraulic(Damper):
     leakage_fraction : float - bypass area fraction left open when closed [-]
     time_constant : float - first-order lag of the bypass opening behind its command,
         tau dk/dt = k_cmd - k; 0 is an ideal valve [s]
-    max_speed : float - largest suspension speed of the force table used by the engine; runs
-        that exceed it are flagged in the result [m/s]
+    max_speed : float - largest suspension speed of the force law the engine runs (its table,
+        or the near-laminar series where that holds); runs that exceed it are flagged in the
+        result [m/s]
     chambers : ChamberModel or None - compressible chambers (bulk modulus, volumes, precharge);
         None uses the quasi-static force law (the default, and what the seed's model does) [-]
 

@@ -102,6 +102,9 @@ def law_family(law_class, on_off) -> tuple:
       (``measurements.linear_clipped_force``: skyhook, groundhook, power-driven, clipped LQR),
       which differ only in their gains: one rule, no choice in the kernel.
 
+    A constant law (``Controller.constant_switching``: Passive) is an on-off family member
+    by that switching function (``kernel_on_off``).
+
     Why: every distinct kernel costs seconds of compilation, and `make paper` needed 13 of
     them, one per (law, damper) pair it runs. Continuous laws with different rules are not
     shared: with three or more demands, each with its branches and its division, LLVM left the

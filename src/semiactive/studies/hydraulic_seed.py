@@ -105,7 +105,7 @@ def seed_damper(critical_flow_number=1e6, sizing="consistent", *, max_speed=12.0
 
     critical_flow_number : float - critical flow number of both valves [-]
     sizing : str - "consistent" or "turbulent" sizing of the damping orifice [-]
-    max_speed : float - speed range of its force table [m/s]
+    max_speed : float - speed range of its force law in the engine [m/s]
     changes : further ``Hydraulic`` fields (time_constant [s], leakage_fraction [-], ...)
     """
     return sa.dampers.Hydraulic(critical_flow_number=critical_flow_number, sizing=sizing,
