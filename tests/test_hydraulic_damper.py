@@ -152,6 +152,16 @@ def test_engine_runs_a_near_laminar_damper_by_its_series_and_others_by_the_table
     assert [names[f] for f in plan.form_of_table[plan.table_of_case]] == [
         "NearLaminarHydraulic", "Hydraulic", "NearLaminarHydraulic"]
 
+    class OwnHydraulic(sa.dampers.Hydraulic):
+        """A user's hydraulic damper, whose laws may be its own: it keeps them."""
+
+    class OwnLinear(sa.dampers.Linear):
+        """A user's linear damper: it keeps its laws too."""
+
+    assert OwnHydraulic(critical_flow_number=1e6).engine_form() is OwnHydraulic
+    assert OwnLinear().engine_form() is OwnLinear
+    assert sa.dampers.Linear().engine_form() is sa.dampers.TwoState
+
 
 def test_near_laminar_run_agrees_with_the_exact_valve_solve(car):
     # no switching: the step's error is negligible, what is left is the force law's (the

@@ -187,8 +187,9 @@ class Linear(Damper):
 
     def engine_form(self) -> type:
         """``TwoState``: a linear damper is a two-state one with equal levels (the same maps,
-        the same bits), so it shares that damper's kernels instead of compiling its own."""
-        return TwoState
+        the same bits), so it shares that damper's kernels instead of compiling its own (a
+        subclass, with laws of its own, keeps them)."""
+        return TwoState if type(self) is Linear else type(self)
 
 
 @numba.njit(inline="always")
@@ -535,8 +536,11 @@ class Hydraulic(Damper):
 
     def engine_form(self) -> type:
         """``NearLaminarHydraulic`` where the series holds (``near_laminar``), else the table's
-        ``Hydraulic`` (the chambers' solver does not read either)."""
-        return NearLaminarHydraulic if self.near_laminar() else Hydraulic
+        ``Hydraulic`` (the chambers' solver does not read either); a subclass, with laws of
+        its own, keeps them."""
+        if type(self) is Hydraulic and self.near_laminar():
+            return NearLaminarHydraulic
+        return type(self)
 
     def out_of_range_message(self, q, n_cases, worst, share):
         return (f"hydraulic damper: the suspension speed left the speed range of its force "
