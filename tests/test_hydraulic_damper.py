@@ -163,12 +163,17 @@ def test_engine_runs_a_near_laminar_damper_by_its_series_and_others_by_the_table
     assert sa.dampers.Linear().engine_form() is sa.dampers.TwoState
 
 
-def test_near_laminar_run_agrees_with_the_exact_valve_solve(car):
-    # no switching: the step's error is negligible, what is left is the force law's (the
-    # table's up to 0.6 %, the series' 2e-8); measured 4e-10 and 3e-9
-    damper = sa.dampers.Hydraulic(critical_flow_number=1e6)
-    fast = sa.simulate(car, damper, sa.control.Passive(), sa.roads.Chirp(), signals=[])
-    ref = sa.simulate(car, damper, sa.control.Passive(), sa.roads.Chirp(), signals=[],
-                      method="reference")
-    for key in ("body_acceleration_rms", "tyre_force_rms", "damper_force_rms"):
-        assert fast.summary[key][0] == pytest.approx(ref.summary[key][0], rel=1e-7), key
+def test_the_kernels_force_is_the_exact_valve_solve_within_the_forms_error(car):
+    """The damper force the kernel ran, at the speeds and openings it ran them, against the
+    exact parallel-valve solve: within the series' 2e-8 for the seed's damper (near-laminar),
+    within the table's 0.6 % (and visibly off it) at Amesim's default."""
+    for number, bound, least in ((1e6, 1e-7, 0.0), (1e3, 6e-3, 1e-4)):
+        damper = sa.dampers.Hydraulic(critical_flow_number=number, time_constant=0.005)
+        run = sa.simulate(car, damper, sa.control.SignSwitching(), sa.roads.Chirp(),
+                          signals=["damper_force", "suspension_velocity", "valve_opening"])
+        velocity, opening = run["suspension_velocity"][0], run["valve_opening"][0]
+        assert 0.05 < np.mean((opening > 0.01) & (opening < 0.99))  # the valve moves
+        moving = np.abs(velocity) > 1e-3
+        exact = -damper.force(velocity[moving], opening[moving])  # on the body
+        error = np.abs(run["damper_force"][0][moving] / exact - 1.0)
+        assert least <= error.max() < bound, (number, error.max())
