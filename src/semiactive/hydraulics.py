@@ -296,7 +296,10 @@ def _near_laminar_coefficient(speed, opening, active_area, density, leakage_frac
                                     + y * (b1 * (5.0 * b1 * b1 - 5.0 * b2) + b3)))))
 
 
-near_laminar_coefficient_kernel = numba.njit(cache=True)(_near_laminar_coefficient)
+# fastmath=False explicit, as ``table_coefficient``: a callee that sets no flags gets its
+# caller's ``contract``, and which products LLVM then fuses varies between compilations of
+# the same kernel (another block size, a worker's copy): the bits would too
+near_laminar_coefficient_kernel = numba.njit(cache=True, fastmath=False)(_near_laminar_coefficient)
 
 
 def near_laminar_sums(damping_valve_diameter, bypass_diameter, kinematic_viscosity,
