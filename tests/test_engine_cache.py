@@ -112,8 +112,8 @@ def test_every_edit_is_seen_by_the_next_run(tmp_path):
 
     # a function the kernel inlines from another file: the near-laminar series, which the
     # seed's hydraulic damper (critical flow number 1e6) runs on
-    _edit(copy / "hydraulics.py", "    return (0.5 * density * active_area * active_area * inverse",
-          "    return (1.0 * density * active_area * active_area * inverse")
+    _edit(copy / "hydraulics.py", "    q0 = 0.5 * density * active_area * scale",
+          "    q0 = 1.0 * density * active_area * scale")
     doubled = _run(root, cache)
     assert doubled["hydraulic"] != pytest.approx(before["hydraulic"], rel=1e-3)
 

@@ -290,10 +290,16 @@ def _near_laminar_coefficient(speed, opening, active_area, density, leakage_frac
     b1 = (valve_1 + bypass_1 * r5) * inverse
     b2 = (valve_2 + bypass_2 * r7) * inverse
     b3 = (valve_3 + bypass_3 * r7 * w) * inverse
-    y = active_area * np.abs(speed) * inverse
-    return (0.5 * density * active_area * active_area * inverse
-            * (1.0 + y * (b1 + y * ((2.0 * b1 * b1 - b2)
-                                    + y * (b1 * (5.0 * b1 * b1 - 5.0 * b2) + b3)))))
+    # the same expansion as a cubic in the speed s, c_eq = q0 + q1 s + q2 s^2 + q3 s^3, its
+    # coefficients from the opening alone: a kernel's chain from a stage's speed to its force
+    # is then s^2 and the two pairs side by side, not a Horner chain through y
+    scale = active_area * inverse  # y / s [m/s]
+    q0 = 0.5 * density * active_area * scale
+    q1 = q0 * b1 * scale
+    q2 = q0 * (2.0 * b1 * b1 - b2) * scale * scale
+    q3 = q0 * (b1 * (5.0 * b1 * b1 - 5.0 * b2) + b3) * scale * scale * scale
+    s = np.abs(speed)
+    return (q0 + q1 * s) + (s * s) * (q2 + q3 * s)
 
 
 # fastmath=False explicit, as ``table_coefficient``: a callee that sets no flags gets its

@@ -50,7 +50,8 @@ import numpy as np
 
 from semiactive.control.base import on_off_demand, rate_limited
 from semiactive.control.sensing import N_ESTIMATOR, exact_measure, is_exact, measure
-from semiactive.engine.kernel import EXACT, FLAG_OUT_OF_RANGE, accelerations, biquad, hermite
+from semiactive.engine.kernel import (EXACT, FLAG_OUT_OF_RANGE, accelerations, biquad, hermite,
+                                     running_max)
 
 # <header>
 from semiactive.control.seed import SignSwitching as _Law  # noqa: E402
@@ -185,7 +186,7 @@ def _record(WS, l, table, histories, keep, i, k, first, delayed, dt):
     actuator = _actuator_now(WS, l, target, first)
     fd = damper_force(vx - vy, actuator, q, table)
     ax, ay = accelerations(x, vx, y, vy, z, vz, fd, WS[R_INV_M1, l], WS[R_INV_M2, l], k1, k2, c2)
-    jerk = 0.0 if first else (ax - WS[R_PREVIOUS_KEPT, l]) / dt
+    jerk = 0.0 if first else (ax - WS[R_PREVIOUS_KEPT, l]) * (1.0 / dt)
     WS[R_PREVIOUS_KEPT, l] = ax
     opening = actuator if ACTUATOR_IS_OPENING else 0.0
     c = damper_coefficient(vx - vy, actuator, q, table)
@@ -245,7 +246,7 @@ def _sample(WS, l, table, fd, actuator, first, delayed, f0, f1, f2, f3, dt):
         WS[R_OUT, l] += 1.0 if damper_out_of_range(v, q) else 0.0
     ax, ay = accelerations(x, vx, y, vy, z, vz, fd, inv_m1, inv_m2, k1, k2, c2)
     if TRACK_JERK:
-        jerk = 0.0 if first else (ax - WS[R_PREVIOUS, l]) / dt
+        jerk = 0.0 if first else (ax - WS[R_PREVIOUS, l]) * (1.0 / dt)
         WS[R_PREVIOUS, l] = ax
     if WEIGHTED:
         weighted, WS[R_WEIGHTING + 0, l], WS[R_WEIGHTING + 1, l] = biquad(f0, ax, WS[R_WEIGHTING + 0, l], WS[R_WEIGHTING + 1, l])
@@ -280,10 +281,11 @@ def _advanced(x, vx, y, vy, step, vx_s, vy_s, ax, ay):
 def _rk4_state(x, vx, y, vy, a1, a2, a3, a4, b1, b2, b3, b4, dt):
     """The state after the step of ``dt`` [s] from (x, vx, y, vy), from the four stages'
     body (a) and wheel (b) accelerations [m/s^2]."""
-    return (x + dt * (vx + dt * (a1 + a2 + a3) / 6.0),
-            vx + dt * (a1 + 2 * a2 + 2 * a3 + a4) / 6.0,
-            y + dt * (vy + dt * (b1 + b2 + b3) / 6.0),
-            vy + dt * (b1 + 2 * b2 + 2 * b3 + b4) / 6.0)
+    sixth = dt * (1.0 / 6.0)  # a product, not a division per lane: the divider is shared
+    return (x + dt * (vx + sixth * (a1 + a2 + a3)),
+            vx + sixth * (a1 + 2 * a2 + 2 * a3 + a4),
+            y + dt * (vy + sixth * (b1 + b2 + b3)),
+            vy + sixth * (b1 + 2 * b2 + 2 * b3 + b4))
 
 
 @numba.njit(inline="always")

@@ -247,8 +247,9 @@ def accumulators(metrics):
 def _metric_lines(metrics):
     """(header constants, accumulate lines, finish lines) of the streamed metrics. Every
     accumulator starts from 0 (a sum, or the running maximum of a term >= 0, kept with
-    ``np.fmax``), which is also where the kernel resets it when the summary's window starts
-    after the warm-up; a final expression's ``n`` is the window's samples, ``n_summary``."""
+    ``kernel.running_max``), which is also where the kernel resets it when the summary's
+    window starts after the warm-up; a final expression's ``n`` is the window's samples,
+    ``n_summary``."""
     pairs, index = accumulators(metrics)
     terms = " ".join(term for term, _ in pairs)
     used = [name for name in SIGNALS if name in _words(terms)]
@@ -263,7 +264,7 @@ def _metric_lines(metrics):
     for j, (term, reduction) in enumerate(pairs):
         term = _substitute(term, local)
         accumulate.append(f"WS[R_ACC + {j}, l] += {term}" if reduction == "sum"
-                          else f"WS[R_ACC + {j}, l] = np.fmax(WS[R_ACC + {j}, l], {term})")
+                          else f"WS[R_ACC + {j}, l] = running_max(WS[R_ACC + {j}, l], {term})")
     finish = []
     for o, key in enumerate(metrics):
         final = metric(key)[4]
@@ -362,9 +363,11 @@ class BatchKernel:
     """A generated kernel module's compiled ``run_block`` (one block of ``block`` cases, the
     GIL released) run over every block of a batch: ``kernel(*arguments)`` takes
     ``run_block``'s arguments without the block index. ``numba.get_num_threads()`` threads
-    (set by ``numba.set_num_threads`` or ``NUMBA_NUM_THREADS``) share the blocks, thread t
-    running blocks t, t + T, t + 2 T, ...; each block writes only its own cases' outputs, so
-    no result depends on the number of threads.
+    (set by ``numba.set_num_threads`` or ``NUMBA_NUM_THREADS``) share the blocks, each taking
+    the next block no thread has taken, so that a thread slowed by other load takes fewer
+    (a fixed share per thread left the other idle for up to a quarter of a run); each block
+    writes only its own cases' outputs, so no result depends on the number of threads or on
+    which thread ran a block.
 
     A thread pool instead of a ``prange`` loop: the parallel loop's own compilation cost
     about a third of each kernel's, and it ran no faster (docs/engine.md)."""
@@ -375,10 +378,11 @@ class BatchKernel:
     def __call__(self, *arguments):
         n_blocks = arguments[-2].shape[0] // self.block  # ``lane_case``, whole blocks
         threads = max(1, min(numba.get_num_threads(), n_blocks))
-        shares = [range(t, n_blocks, threads) for t in range(threads)]
-        others = [_thread_pool().submit(self._run, share, arguments) for share in shares[1:]]
+        queue = iter(range(n_blocks))  # its ``next`` hands each block to one thread (the GIL)
+        others = [_thread_pool().submit(self._run, queue, arguments)
+                  for _ in range(threads - 1)]
         try:
-            self._run(shares[0], arguments)
+            self._run(queue, arguments)
         finally:
             concurrent.futures.wait(others)  # no thread left writing into the outputs
         for future in others:

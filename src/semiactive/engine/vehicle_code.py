@@ -162,7 +162,7 @@ def record(n_body, n_corners, signal_lines):
         r = _corner_rows(c)
         lines.append(f"ax{c} = {_point_acceleration(n_body, c, 1)}")
         lines += _bind(c, 1)
-        lines += [f"jerk = 0.0 if first else (ax - WS[{r} + C_PREVIOUS_KEPT, l]) / dt",
+        lines += [f"jerk = 0.0 if first else (ax - WS[{r} + C_PREVIOUS_KEPT, l]) * (1.0 / dt)",
                   f"WS[{r} + C_PREVIOUS_KEPT, l] = ax",
                   "opening = actuator if ACTUATOR_IS_OPENING else 0.0",
                   "c = damper_coefficient(v, actuator, q, table)",
@@ -206,7 +206,7 @@ def step(n_body, n_corners, accumulate_lines):
                         f"q{c}) else 0.0"]
         lines += _bind(c, 1)
         lines += ["if TRACK_JERK:",
-                  IND + f"jerk = 0.0 if first else (ax - WS[{r} + C_PREVIOUS, l]) / dt",
+                  IND + f"jerk = 0.0 if first else (ax - WS[{r} + C_PREVIOUS, l]) * (1.0 / dt)",
                   IND + f"WS[{r} + C_PREVIOUS, l] = ax",
                   "if WEIGHTED:",
                   *[IND + line for line in _weigh("weighted", f"{r} + C_WEIGHTING", COMFORT,
@@ -217,7 +217,7 @@ def step(n_body, n_corners, accumulate_lines):
     roll = "ab2_1" if n_body > 2 else "0.0"
     lines += [f"seat = {seat}", "pitch = ab1_1", f"roll = {roll}",
               "WS[B_SUMS, l] += seat * seat",
-              "WS[B_SUMS + 1, l] = np.fmax(WS[B_SUMS + 1, l], abs(seat))",
+              "WS[B_SUMS + 1, l] = running_max(WS[B_SUMS + 1, l], abs(seat))",
               "WS[B_SUMS + 2, l] += pitch * pitch",
               "WS[B_SUMS + 3, l] += roll * roll",
               *_weigh("weighted_seat", "B_FILTERS", COMFORT, "seat"),
