@@ -245,3 +245,21 @@ def test_a_forked_process_runs_its_blocks_on_threads_of_its_own():
                                timeout=600)
     assert completed.returncode == 0, completed.stderr[-2000:]
     assert completed.stdout.strip().splitlines()[-1] == "True"
+
+
+def test_running_max_keeps_the_value_np_fmax_gives():
+    from semiactive.engine.kernel import running_max
+
+    @numba.njit
+    def peaks(values, terms):
+        out = np.empty(values.size)
+        for i in range(values.size):
+            out[i] = running_max(values[i], terms[i])
+        return out
+
+    nan = np.nan
+    values = np.array([0.0, 2.0, 1.0, nan, 3.0, nan, -0.0, 5e-324, np.inf])
+    terms = np.array([1.0, 1.0, 2.0, 4.0, nan, nan, 0.0, 0.0, 1.0])
+    kept = peaks(values, terms)
+    np.testing.assert_array_equal(kept, np.fmax(values, terms))  # a NaN ignored, as fmax
+    assert not np.isnan(kept[3]) and not np.isnan(kept[4]) and np.isnan(kept[5])

@@ -276,6 +276,19 @@ def test_near_laminar_series_against_the_exact_valve_solve(critical, bound):
     np.testing.assert_allclose(at_rest, laminar, rtol=1e-13)
 
 
+def test_the_compiled_series_is_the_python_series_with_its_products_fused():
+    valve, bypass, fluid = seed_damper(1e6)
+    sums = h.near_laminar_sums(valve, bypass, NU, CQ, 1e6)
+    rng = np.random.default_rng(11)
+    speed, opening = rng.uniform(-12.0, 12.0, 500), rng.uniform(0, 1, 500)
+    python = h._near_laminar_coefficient(speed, opening, AREA, RHO, 0.05, *sums)  # arrays
+    compiled = [h.near_laminar_coefficient_kernel(v, k, AREA, RHO, 0.05, *sums)
+                for v, k in zip(speed, opening)]
+    # one definition: the fused multiply-adds round once where Python rounds twice
+    np.testing.assert_allclose(compiled, python, rtol=1e-14)
+    assert not np.array_equal(compiled, python)  # the kernel does fuse them
+
+
 @pytest.mark.parametrize("critical, near", [(1e6, True), (3e5, True), (1e5, False),
                                             (1e4, False), (1e3, False)])
 def test_near_laminar_error_decides_and_bounds_random_points(critical, near):

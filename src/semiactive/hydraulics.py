@@ -48,6 +48,8 @@ import math
 
 import numba
 import numpy as np
+from numba.core import types
+from numba.extending import intrinsic, overload
 
 from ._validation import check_choice, check_number
 from .exceptions import ParameterError
@@ -261,6 +263,29 @@ def _series_sums(diameter, kinematic_viscosity, max_flow_coefficient, critical_f
             _TANH_SERIES[2] * area * rate**5, _TANH_SERIES[3] * area * rate**7)
 
 
+def _fused_multiply_add(a, b, c):
+    """a b + c: in Python (floats, arrays) as written; compiled, one fused multiply-add
+    (``_compiled_fused_multiply_add``), rounded once. Fused explicitly, the same in every
+    compilation, where a ``contract`` flag leaves which products fuse to LLVM (see
+    ``near_laminar_coefficient_kernel``)."""
+    return a * b + c
+
+
+@intrinsic
+def _llvm_fma(typing_context, a, b, c):
+    def codegen(context, builder, signature, arguments):
+        return builder.fma(*[context.cast(builder, x, t, types.float64)
+                             for x, t in zip(arguments, signature.args)])
+    return types.float64(a, b, c), codegen
+
+
+@overload(_fused_multiply_add)
+def _compiled_fused_multiply_add(a, b, c):
+    if all(isinstance(x, types.Float) for x in (a, b, c)):
+        return lambda a, b, c: _llvm_fma(a, b, c)
+    return None
+
+
 def _near_laminar_coefficient(speed, opening, active_area, density, leakage_fraction,
                               valve_0, valve_1, valve_2, valve_3,
                               bypass_0, bypass_1, bypass_2, bypass_3):
@@ -282,29 +307,31 @@ def _near_laminar_coefficient(speed, opening, active_area, density, leakage_frac
     leakage_fraction : float - bypass area fraction open at k = 0 [-]
     valve_n, bypass_n : float - the sums s_n [m^2 (s/m)^(2n+1)]
     """
-    w = leakage_fraction + (1.0 - leakage_fraction) * opening
+    fma = _fused_multiply_add
+    w = fma(1.0 - leakage_fraction, opening, leakage_fraction)
     r3 = w * np.sqrt(w)
     r5 = r3 * w
     r7 = r5 * w
-    inverse = 1.0 / (valve_0 + bypass_0 * r3)
-    b1 = (valve_1 + bypass_1 * r5) * inverse
-    b2 = (valve_2 + bypass_2 * r7) * inverse
-    b3 = (valve_3 + bypass_3 * r7 * w) * inverse
+    inverse = 1.0 / fma(bypass_0, r3, valve_0)
+    b1 = fma(bypass_1, r5, valve_1) * inverse
+    b2 = fma(bypass_2, r7, valve_2) * inverse
+    b3 = fma(bypass_3 * r7, w, valve_3) * inverse
     # the same expansion as a cubic in the speed s, c_eq = q0 + q1 s + q2 s^2 + q3 s^3, its
     # coefficients from the opening alone: a kernel's chain from a stage's speed to its force
     # is then s^2 and the two pairs side by side, not a Horner chain through y
     scale = active_area * inverse  # y / s [m/s]
     q0 = 0.5 * density * active_area * scale
     q1 = q0 * b1 * scale
-    q2 = q0 * (2.0 * b1 * b1 - b2) * scale * scale
-    q3 = q0 * (b1 * (5.0 * b1 * b1 - 5.0 * b2) + b3) * scale * scale * scale
+    q2 = q0 * fma(2.0 * b1, b1, -b2) * scale * scale
+    q3 = q0 * fma(b1, fma(5.0 * b1, b1, -5.0 * b2), b3) * scale * scale * scale
     s = np.abs(speed)
-    return (q0 + q1 * s) + (s * s) * (q2 + q3 * s)
+    return fma(s * s, fma(q3, s, q2), fma(q1, s, q0))
 
 
 # fastmath=False explicit, as ``table_coefficient``: a callee that sets no flags gets its
 # caller's ``contract``, and which products LLVM then fuses varies between compilations of
-# the same kernel (another block size, a worker's copy): the bits would too
+# the same kernel (another block size, a worker's copy): the bits would too. Its products
+# fuse where ``_fused_multiply_add`` says so, in every compilation alike.
 near_laminar_coefficient_kernel = numba.njit(cache=True, fastmath=False)(_near_laminar_coefficient)
 
 
