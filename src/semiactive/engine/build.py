@@ -157,16 +157,15 @@ def _law_lines(family, on_off, key):
     law: its first law's functions where every case runs the one rule (a family of one, a
     clipped family); for an on-off family, a switching function that computes the case's law
     by the index that ends its vector (``law_vector``)."""
+    rule = "from semiactive.engine.build import switching_rule as _switching_rule"
     if not _chooses(family, on_off):
-        return [*_import_line(family[0], "_Law", f"{key}:law").split("\n"),
-                "law_switching = (_Law.switching if _Law.switching is not None else "
-                "_Law.constant_switching if _Law.constant_switching is not None else "
-                "_Law.demand)",
+        return [*_import_line(family[0], "_Law", f"{key}:law").split("\n"), rule,
+                "law_switching = (_switching_rule(_Law) if _switching_rule(_Law) is not None "
+                "else _Law.demand)",
                 "law_demand = _Law.demand if _Law.demand is not None else _Law.switching"]
     where = max(cls.parameter_count for cls in family)
-    lines = [_import_line(cls, f"_Law{j}", "") for j, cls in enumerate(family)]
-    lines += [f"_rule_{j} = _Law{j}.switching if _Law{j}.switching is not None "
-              f"else _Law{j}.constant_switching" for j in range(len(family))]
+    lines = [_import_line(cls, f"_Law{j}", "") for j, cls in enumerate(family)] + [rule]
+    lines += [f"_rule_{j} = _switching_rule(_Law{j})" for j in range(len(family))]
     lines += ["", "", '@numba.njit(inline="always")', "def law_switching(m, p):",
               f"    which = p[{where}]  # the case's law: its index in the family"]
     for j in range(len(family) - 1):
