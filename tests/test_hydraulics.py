@@ -276,6 +276,14 @@ def test_near_laminar_series_against_the_exact_valve_solve(critical, bound):
     np.testing.assert_allclose(at_rest, laminar, rtol=1e-13)
 
 
+def test_the_series_is_inlined_into_kernels_and_never_cached_on_its_own():
+    # numba caches a function as machine code: a kernel compiled after the series had been
+    # cached could only call it, and its lane loop stayed scalar (3.8x slower, measured)
+    series = h.near_laminar_coefficient_kernel
+    assert series.targetoptions.get("inline") == "always"
+    assert type(series._cache).__name__ == "NullCache"
+
+
 def test_the_compiled_series_is_the_python_series_with_its_products_fused():
     valve, bypass, fluid = seed_damper(1e6)
     sums = h.near_laminar_sums(valve, bypass, NU, CQ, 1e6)

@@ -38,8 +38,8 @@ never raises: out of the table it holds c_eq (force linear in v); the caller fla
 Where both valves stay close to laminar over the whole speed range (a large critical flow
 number, as the seed's 1e6), ``near_laminar_coefficient_kernel`` gives c_eq in closed form, the
 tanh law's series about the laminar limit: within 2e-8 of the exact solve on the seed's damper,
-and plain arithmetic, so a kernel's lanes run it as vector code; ``near_laminar_error`` says
-where it holds (``NEAR_LAMINAR_TOLERANCE``).
+and plain arithmetic, so a kernel's lanes run it as vector code (it is inlined into them, not
+cached on its own); ``near_laminar_error`` says where it holds (``NEAR_LAMINAR_TOLERANCE``).
 """
 
 from __future__ import annotations
@@ -328,11 +328,15 @@ def _near_laminar_coefficient(speed, opening, active_area, density, leakage_frac
     return fma(s * s, fma(q3, s, q2), fma(q1, s, q0))
 
 
-# fastmath=False explicit, as ``table_coefficient``: a callee that sets no flags gets its
-# caller's ``contract``, and which products LLVM then fuses varies between compilations of
-# the same kernel (another block size, a worker's copy): the bits would too. Its products
-# fuse where ``_fused_multiply_add`` says so, in every compilation alike.
-near_laminar_coefficient_kernel = numba.njit(cache=True, fastmath=False)(_near_laminar_coefficient)
+# Inlined into a kernel at numba's IR level, not cached as a function of its own: numba caches
+# a function as machine code, which a kernel compiled after it can only call, not inline, and a
+# lane loop with a call in it stays scalar (the seed's hydraulic kernel ran 3.8x slower when
+# this series had been run on its own first, and cached, before the kernel compiled). Inlined,
+# it takes its caller's fast-math flags, and with them ``contract``, which lets LLVM fuse a
+# product into a sum differently in different compilations; every product that feeds a sum
+# here is an explicit ``_fused_multiply_add``, so there is nothing left for it to fuse and the
+# bits are the same in every compilation (another block size, a worker's copy).
+near_laminar_coefficient_kernel = numba.njit(inline="always")(_near_laminar_coefficient)
 
 
 def near_laminar_sums(damping_valve_diameter, bypass_diameter, kinematic_viscosity,
