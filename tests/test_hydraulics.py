@@ -277,8 +277,8 @@ def test_near_laminar_series_against_the_exact_valve_solve(critical, bound):
 
 
 def test_the_series_is_inlined_into_kernels_and_never_cached_on_its_own():
-    # numba caches a function as machine code: a kernel compiled after the series had been
-    # cached could only call it, and its lane loop stayed scalar (3.8x slower, measured)
+    # a kernel compiled after the series had been cached on its own ran 3.8x slower
+    # (measured; docs/engine.md, "Caching")
     series = h.near_laminar_coefficient_kernel
     assert series.targetoptions.get("inline") == "always"
     assert type(series._cache).__name__ == "NullCache"

@@ -328,10 +328,10 @@ def _near_laminar_coefficient(speed, opening, active_area, density, leakage_frac
     return fma(s * s, fma(q3, s, q2), fma(q1, s, q0))
 
 
-# Inlined into a kernel at numba's IR level, not cached as a function of its own: numba caches
-# a function as machine code, which a kernel compiled after it can only call, not inline, and a
-# lane loop with a call in it stays scalar (the seed's hydraulic kernel ran 3.8x slower when
-# this series had been run on its own first, and cached, before the kernel compiled). Inlined,
+# Inlined into a kernel at numba's IR level, not cached as a function of its own: when this
+# series had been run on its own first, and cached, every hydraulic kernel compiled after it ran
+# 3.8x slower, with the same bits (most likely it linked the cached copy and called it from a
+# lane loop that then stayed scalar; docs/engine.md, "Caching"). Inlined,
 # it takes its caller's fast-math flags, and with them ``contract``, which lets LLVM fuse a
 # product into a sum differently in different compilations; every product that feeds a sum
 # here is an explicit ``_fused_multiply_add``, so there is nothing left for it to fuse and the
