@@ -47,6 +47,14 @@ CASES = {
     "hydraulic dampers of both forms": (
         sa.dampers.Hydraulic(critical_flow_number=np.where(np.arange(N) % 3, 1e6, 1e3)),
         sa.control.SignSwitching(), SHARED_ROAD),
+    # the series' opening terms: a block whose every valve lags starts each step from the
+    # terms the last one ended with, a block with an ideal valve (the first five cases)
+    # computes them at the sample; with blocks of 8 cases 8-15 are in a lagged block, with
+    # blocks of 16 in the mixed one
+    "near-laminar hydraulic, lagged and ideal valves, period and delay": (
+        sa.dampers.Hydraulic(critical_flow_number=1e6,
+                             time_constant=np.where(np.arange(N) < 5, 0.0, 0.005)),
+        sa.control.SignSwitching(period=2e-3, delay=3e-3), SHARED_ROAD),
 }
 
 
@@ -83,6 +91,27 @@ def test_the_runge_kutta_step_in_one_lane_loop_equals_the_step_in_several():
                         SHARED_ROAD, summary)
         assert one.integrator == several.integrator == RK4
         for a, b in zip(fast.run(one), fast.run(several)):
+            np.testing.assert_array_equal(a, b)
+
+
+class _SeriesWithoutTerms(sa.dampers.NearLaminarHydraulic):
+    """The near-laminar series through its ``force_law`` at every stage, no terms kept."""
+
+    terms_law = None
+    force_of_terms_law = None
+    term_count = 0
+
+
+def test_the_kept_opening_terms_give_the_bits_of_the_force_law_at_every_stage():
+    fields = dict(critical_flow_number=1e6, time_constant=np.linspace(0.002, 0.01, N))
+    for summary in (None, ["body_acceleration_rms"]):
+        kept = _plan(sa.dampers.Hydraulic(**fields), sa.control.SignSwitching(), SHARED_ROAD,
+                     summary)
+        every_stage = _plan(_SeriesWithoutTerms(**fields), sa.control.SignSwitching(),
+                            SHARED_ROAD, summary)
+        assert kept.damper_forms == (sa.dampers.NearLaminarHydraulic,)
+        assert every_stage.damper_forms == (_SeriesWithoutTerms,)
+        for a, b in zip(fast.run(kept), fast.run(every_stage)):
             np.testing.assert_array_equal(a, b)
 
 

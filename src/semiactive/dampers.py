@@ -92,6 +92,18 @@ class Damper:
     range_fields: ClassVar[tuple[str, ...]] = ()
     """The fields that set ``coefficient_range`` most directly (named when the firmest
     coefficient makes the step too large)."""
+    terms_law: ClassVar = None
+    """Optional: the part of ``force_law`` that depends on the actuator state alone,
+    ``terms_law(actuator, q)`` -> a tuple of ``term_count`` floats, with
+    ``force_of_terms_law(velocity, terms, q, table)`` the force from them:
+    ``force_law(v, a, q, table) == force_of_terms_law(v, terms_law(a, q), q, table)`` to the
+    bit (define ``force_law`` as that composition). The one-loop Runge-Kutta kernel then
+    computes the terms once per actuator state of a step (at the sample, mid-step and the end,
+    not once per stage) and, in a block whose every case lags (``time_constant`` > 0), takes
+    the sample's terms from the end of the step before. None: the actuator state is the one
+    term (``force_law`` itself)."""
+    force_of_terms_law: ClassVar = None
+    term_count: ClassVar[int] = 0
 
     def coefficient_range(self):
         """Softest and firmest damping coefficients (c_min, c_max) [N s/m], used to check the
@@ -333,19 +345,34 @@ def _hydraulic_out_of_range(velocity, q):
 
 
 @numba.njit(inline="always")
-def _near_laminar_coefficient(velocity, opening, q, table):
-    # beyond max_speed c_eq is held, as the table holds its last row (the range rule); the
-    # opening clamped as the table clamps it
-    return hydraulics.near_laminar_coefficient_kernel(
-        min(abs(velocity), q[_MAX_SPEED]), min(max(opening, 0.0), 1.0), q[_AREA], q[_DENSITY],
-        q[_LEAKAGE],
+def _near_laminar_terms(opening, q):
+    # the opening clamped as the table clamps it
+    return hydraulics.near_laminar_opening_terms(
+        min(max(opening, 0.0), 1.0), q[_AREA], q[_DENSITY], q[_LEAKAGE],
         q[_SERIES], q[_SERIES + 1], q[_SERIES + 2], q[_SERIES + 3], q[_SERIES + 4],
         q[_SERIES + 5], q[_SERIES + 6], q[_SERIES + 7])
 
 
 @numba.njit(inline="always")
+def _near_laminar_coefficient_of_terms(velocity, terms, q):
+    # beyond max_speed c_eq is held, as the table holds its last row (the range rule)
+    q0, q1, q2, q3 = terms
+    return hydraulics.near_laminar_cubic(min(abs(velocity), q[_MAX_SPEED]), q0, q1, q2, q3)
+
+
+@numba.njit(inline="always")
+def _near_laminar_force_of_terms(velocity, terms, q, table):
+    return -velocity * _near_laminar_coefficient_of_terms(velocity, terms, q)
+
+
+@numba.njit(inline="always")
+def _near_laminar_coefficient(velocity, opening, q, table):
+    return _near_laminar_coefficient_of_terms(velocity, _near_laminar_terms(opening, q), q)
+
+
+@numba.njit(inline="always")
 def _near_laminar_force(velocity, opening, q, table):
-    return -velocity * _near_laminar_coefficient(velocity, opening, q, table)
+    return _near_laminar_force_of_terms(velocity, _near_laminar_terms(opening, q), q, table)
 
 
 
@@ -563,3 +590,6 @@ class NearLaminarHydraulic(Hydraulic):
     force_law: ClassVar = staticmethod(_near_laminar_force)
     coefficient_law: ClassVar = staticmethod(_near_laminar_coefficient)
     force_vectorises: ClassVar[bool] = True
+    terms_law: ClassVar = staticmethod(_near_laminar_terms)
+    force_of_terms_law: ClassVar = staticmethod(_near_laminar_force_of_terms)
+    term_count: ClassVar[int] = 4

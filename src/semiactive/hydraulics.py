@@ -44,6 +44,7 @@ cached on its own); ``near_laminar_error`` says where it holds (``NEAR_LAMINAR_T
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numba
@@ -286,12 +287,27 @@ def _compiled_fused_multiply_add(a, b, c):
     return None
 
 
-def _near_laminar_coefficient(speed, opening, active_area, density, leakage_fraction,
-                              valve_0, valve_1, valve_2, valve_3,
-                              bypass_0, bypass_1, bypass_2, bypass_3):
-    """c_eq = F / |v| [N s/m] of the parallel valves from the tanh law's series about the
-    laminar limit: arithmetic only, on floats and arrays alike, and in compiled loops
-    (``near_laminar_coefficient_kernel``) as vector code.
+def _compiled_as_written(function):
+    """Decorator: ``function`` (arithmetic only, written for floats and arrays) compiles as
+    written where compiled code calls it, inlined at numba's IR level (an ``overload`` of
+    itself), so one definition serves Python, arrays and kernels, and none is cached on its
+    own (see ``near_laminar_coefficient_kernel``)."""
+    @functools.wraps(function)  # the overload's signature is the function's
+    def typing(*arguments):
+        return function
+    overload(function, inline="always")(typing)
+    return function
+
+
+@_compiled_as_written
+def near_laminar_opening_terms(opening, active_area, density, leakage_fraction,
+                               valve_0, valve_1, valve_2, valve_3,
+                               bypass_0, bypass_1, bypass_2, bypass_3):
+    """(q0, q1, q2, q3): the coefficients of c_eq = q0 + q1 s + q2 s^2 + q3 s^3 in the speed
+    s = |v|, the parallel valves' near-laminar series at the bypass ``opening`` k
+    [N s/m, N s^2/m^2, N s^3/m^3, N s^4/m^4]: the part of ``_near_laminar_coefficient`` that
+    depends on the opening alone (a kernel computes it once per opening state of a step, not
+    once per Runge-Kutta stage). Arithmetic only, on floats and arrays alike.
 
     With u the jet speed and w = u^2 = 2 dp / rho, the valves pass
     Q = S_0 w - S_1 w^2 + S_2 w^3 - S_3 w^4 + ..., S_n = valve_n + bypass_n r^(2n+3), where
@@ -299,9 +315,8 @@ def _near_laminar_coefficient(speed, opening, active_area, density, leakage_frac
     and r = d_b(k) / d_b the bypass diameter ratio. The series reverted for w at Q = A |v| to
     fourth order, y = Q / S_0, b_n = S_n / S_0:
     w = y (1 + b_1 y + (2 b_1^2 - b_2) y^2 + (5 b_1^3 - 5 b_1 b_2 + b_3) y^3), and
-    F = A rho w / 2. At v = 0 it is the laminar A^2 / (G_d + G_b) exactly; its error grows
-    with the speed (near_laminar_error measures it).
-    speed : float - damper speed |v| (its sign is ignored) [m/s]
+    F = A rho w / 2, written as the cubic in s (y = s A / S_0), whose chain from a stage's
+    speed to its force is s^2 and two multiply-adds side by side, not a Horner chain through y.
     opening : float - bypass opening k in [0, 1] [-]
     active_area : float - actuator area A [m^2]; density : float - oil density [kg/m^3]
     leakage_fraction : float - bypass area fraction open at k = 0 [-]
@@ -316,26 +331,49 @@ def _near_laminar_coefficient(speed, opening, active_area, density, leakage_frac
     b1 = fma(bypass_1, r5, valve_1) * inverse
     b2 = fma(bypass_2, r7, valve_2) * inverse
     b3 = fma(bypass_3 * r7, w, valve_3) * inverse
-    # the same expansion as a cubic in the speed s, c_eq = q0 + q1 s + q2 s^2 + q3 s^3, its
-    # coefficients from the opening alone: a kernel's chain from a stage's speed to its force
-    # is then s^2 and the two pairs side by side, not a Horner chain through y
     scale = active_area * inverse  # y / s [m/s]
     q0 = 0.5 * density * active_area * scale
     q1 = q0 * b1 * scale
     q2 = q0 * fma(2.0 * b1, b1, -b2) * scale * scale
     q3 = q0 * fma(b1, fma(5.0 * b1, b1, -5.0 * b2), b3) * scale * scale * scale
+    return q0, q1, q2, q3
+
+
+@_compiled_as_written
+def near_laminar_cubic(speed, q0, q1, q2, q3):
+    """c_eq = q0 + q1 s + q2 s^2 + q3 s^3 [N s/m] at the speed s = |``speed``| [m/s], from the
+    ``near_laminar_opening_terms`` of an opening."""
+    fma = _fused_multiply_add
     s = np.abs(speed)
     return fma(s * s, fma(q3, s, q2), fma(q1, s, q0))
 
 
-# Inlined into a kernel at numba's IR level, not cached as a function of its own: when this
-# series had been run on its own first, and cached, every hydraulic kernel compiled after it ran
-# 3.8x slower, with the same bits (most likely it linked the cached copy and called it from a
-# lane loop that then stayed scalar; docs/engine.md, "Caching"). Inlined,
-# it takes its caller's fast-math flags, and with them ``contract``, which lets LLVM fuse a
-# product into a sum differently in different compilations; every product that feeds a sum
-# here is an explicit ``_fused_multiply_add``, so there is nothing left for it to fuse and the
-# bits are the same in every compilation (another block size, a worker's copy).
+def _near_laminar_coefficient(speed, opening, active_area, density, leakage_fraction,
+                              valve_0, valve_1, valve_2, valve_3,
+                              bypass_0, bypass_1, bypass_2, bypass_3):
+    """c_eq = F / |v| [N s/m] of the parallel valves from the tanh law's series about the
+    laminar limit (``near_laminar_opening_terms``, then ``near_laminar_cubic``): arithmetic
+    only, on floats and arrays alike, and in compiled loops
+    (``near_laminar_coefficient_kernel``) as vector code. At v = 0 it is the laminar
+    A^2 / (G_d + G_b) exactly; its error grows with the speed (near_laminar_error measures it).
+    speed : float - damper speed |v| (its sign is ignored) [m/s]; the other arguments as in
+    ``near_laminar_opening_terms``
+    """
+    q0, q1, q2, q3 = near_laminar_opening_terms(
+        opening, active_area, density, leakage_fraction, valve_0, valve_1, valve_2, valve_3,
+        bypass_0, bypass_1, bypass_2, bypass_3)
+    return near_laminar_cubic(speed, q0, q1, q2, q3)
+
+
+# The series and its two parts (``_compiled_as_written``) are inlined into a kernel at numba's
+# IR level, not cached as functions of their own: when the series had been run on its own
+# first, and cached, every hydraulic kernel compiled after it ran 3.8x slower, with the same
+# bits (most likely it linked the cached copy and called it from a lane loop that then stayed
+# scalar; docs/engine.md, "Caching"). Inlined, they take their caller's fast-math flags, and
+# with them ``contract``, which lets LLVM fuse a product into a sum differently in different
+# compilations; every product that feeds a sum here is an explicit ``_fused_multiply_add``,
+# so there is nothing left for it to fuse and the bits are the same in every compilation
+# (another block size, a worker's copy).
 near_laminar_coefficient_kernel = numba.njit(inline="always")(_near_laminar_coefficient)
 
 

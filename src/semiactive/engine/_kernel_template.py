@@ -69,6 +69,20 @@ DAMPER_HAS_RANGE = False
 ACTUATOR_IS_OPENING = False
 FORCE_VECTORISES = True
 IMPORTABLE = True
+
+
+@numba.njit(inline="always")
+def damper_terms(actuator, q):
+    return (actuator,)
+
+
+@numba.njit(inline="always")
+def damper_force_of_terms(velocity, terms, q, table):
+    return damper_force(velocity, terms[0], q, table)
+
+
+N_TERMS = 1
+CARRIES_TERMS = False
 INTEGRATOR = EXACT
 BLOCK = 16
 CHUNK = 32
@@ -97,7 +111,8 @@ R_K_ACTUATOR = R_K_STATE + 4  # damper force, the actuator at the sample, mid-st
 R_K_FORCE = R_K_ACTUATOR + 3  # road at mid-step (z, z') and the stages' accelerations
 R_K_ROAD = R_K_FORCE + 1
 R_K_RATES = R_K_ROAD + 2
-ROWS = R_K_RATES + 6
+R_TERMS = R_K_RATES + 6  # the damper's actuator terms at the end of the last step
+ROWS = R_TERMS + N_TERMS
 
 
 @numba.njit(inline="always")
@@ -112,6 +127,13 @@ def _damper_vector(WS, l):
     # <damper_tuple>
     return (WS[R_Q, l], WS[R_Q + 1, l])
     # </damper_tuple>
+
+
+@numba.njit(inline="always")
+def _carried_terms(WS, l):
+    # <terms_tuple>
+    return (WS[R_TERMS, l],)
+    # </terms_tuple>
 
 
 @numba.njit
@@ -218,18 +240,27 @@ def _exact_row(WS, r, l, firm, x, vx, y, vy, z, vz, z1, v1):
 
 
 @numba.njit(inline="always")
-def _actuate(WS, l, table, first, unlimited, law_in_loop, delayed):
-    """(target, actuator) of lane ``l`` at this sample: the law, computed in every lane and
-    kept where this step is a control sample (``law_in_loop``), the demand acting now (the
-    delayed one with a delay line), the damper's target of it and its actuator state."""
+def _actuation(WS, l, table, first, unlimited, law_in_loop, delayed):
+    """(held, target, actuator) of lane ``l`` at this sample, nothing written: the law,
+    computed in every lane and kept where this step is a control sample (``law_in_loop``), the
+    demand acting now (the delayed one with a delay line), the damper's target of it and its
+    actuator state."""
     q = _damper_vector(WS, l)
     fresh = _exact_control(WS, l, table, unlimited)
     held = fresh if law_in_loop else WS[R_HELD, l]
-    WS[R_HELD, l] = held
     # ``held`` as a value, not ``_demand``'s second load: a select of two loads becomes one
     # load from a selected address, which keeps this lane loop scalar (2.5x slower)
     target = damper_target(WS[R_DEMAND, l] if delayed else held, q)
-    return target, _actuator_now(WS, l, target, first)
+    return held, target, _actuator_now(WS, l, target, first)
+
+
+@numba.njit(inline="always")
+def _actuate(WS, l, table, first, unlimited, law_in_loop, delayed):
+    """(target, actuator) of lane ``l`` at this sample (``_actuation``), the held demand
+    written."""
+    held, target, actuator = _actuation(WS, l, table, first, unlimited, law_in_loop, delayed)
+    WS[R_HELD, l] = held
+    return target, actuator
 
 
 @numba.njit(inline="always")
@@ -324,6 +355,52 @@ def _next_stage(WS, l, step, ax, ay):
                                        WS[R_K_STATE + 1, l], WS[R_K_STATE + 3, l], ax, ay)
 
 
+@numba.njit(inline="always")
+def _keep_terms(WS, l, terms):
+    """Keep the actuator ``terms`` of lane ``l`` for the next step's sample."""
+    for j in range(N_TERMS):
+        WS[R_TERMS + j, l] = terms[j]
+
+
+@numba.njit(inline="always")
+def _rk4_lane(WS, l, table, first, unlimited, law_in_loop, delayed, f0, f1, f2, f3, dt):
+    """One Runge-Kutta step of lane ``l`` in registers, for a force law that vectorises: the
+    law and the actuator at the sample, the damper's actuator terms (``damper_terms``) at the
+    sample, mid-step and the end, the four stages, the streamed metrics and the new state.
+    A damper with terms of its own (``CARRIES_TERMS``) takes the sample's from the workspace:
+    the last step's end terms, which are the sample's where the actuator lags (its state at the
+    sample is the state the last step ended with, the same bits), else those the step computed
+    before this loop; the first stage's force then does not wait for the law, which the stages
+    after it do (the seed's hydraulic damper: 1.17x faster with the RMS only, 1.26x with the
+    default summary). Without (the actuator state is the one term) the terms are the states
+    themselves, and a second lane loop for the sample's would cost more compilation than the
+    lag's saved wait (1.07x on a lagged two-state damper, about 2 s more per kernel)."""
+    target, actuator = _actuate(WS, l, table, first, unlimited, law_in_loop, delayed)
+    middle, end = _lagged(target, actuator, WS[R_DECAY_HALF, l])
+    q = _damper_vector(WS, l)
+    terms = _carried_terms(WS, l) if CARRIES_TERMS else damper_terms(actuator, q)
+    terms_middle, terms_end = damper_terms(middle, q), damper_terms(end, q)
+    if CARRIES_TERMS:
+        _keep_terms(WS, l, terms_end)
+    x, vx, y, vy = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l]
+    z1, v1 = WS[R_Z1, l], WS[R_V1, l]
+    a1, b1 = _sample(WS, l, table, damper_force_of_terms(vx - vy, terms, q, table), actuator,
+                     first, delayed, f0, f1, f2, f3, dt)
+    zm, vzm = hermite(WS[R_Z, l], WS[R_VZ, l], z1, v1, 0.5, dt)
+    x2, vx2, y2, vy2 = _advanced(x, vx, y, vy, 0.5 * dt, vx, vy, a1, b1)
+    a2, b2 = _rates(WS, l, x2, vx2, y2, vy2, zm, vzm,
+                    damper_force_of_terms(vx2 - vy2, terms_middle, q, table))
+    x3, vx3, y3, vy3 = _advanced(x, vx, y, vy, 0.5 * dt, vx2, vy2, a2, b2)
+    a3, b3 = _rates(WS, l, x3, vx3, y3, vy3, zm, vzm,
+                    damper_force_of_terms(vx3 - vy3, terms_middle, q, table))
+    x4, vx4, y4, vy4 = _advanced(x, vx, y, vy, dt, vx3, vy3, a3, b3)
+    a4, b4 = _rates(WS, l, x4, vx4, y4, vy4, z1, v1,
+                    damper_force_of_terms(vx4 - vy4, terms_end, q, table))
+    WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l] = _rk4_state(
+        x, vx, y, vy, a1, a2, a3, a4, b1, b2, b3, b4, dt)
+    WS[R_ACTUATOR, l] = end
+
+
 @numba.njit(cache=True, nogil=True, fastmath={"contract"}, error_model="numpy")
 def run_block(b, car, law_parameters, control, timing, sensing, damper_parameters, tables,
               table_of_case, levels, time_constant, maps, road_z, road_v, road_of_case,
@@ -407,6 +484,9 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
     rate_free = True  # no lane's demand rate limited: the limit is skipped (with an infinite
     for l in range(BLOCK):  # limit it returns the demand itself, so the bits are the same)
         rate_free = rate_free and WS[R_MAX_CHANGE, l] == np.inf
+    lagged = True  # every lane's actuator lags: each step starts where the last one ended
+    for l in range(BLOCK):
+        lagged = lagged and WS[R_TAU, l] > 0.0
     countdown = 0
     t = CHUNK
     for k in range(n_samples):
@@ -467,28 +547,14 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                 WS[R_VY, l] = _exact_row(WS, 3, l, firm, x, vx, y, vy, z, vz, z1, v1)
                 WS[R_ACTUATOR, l] = actuator
         elif FORCE_VECTORISES:  # the whole Runge-Kutta step in one lane loop, in registers
+            if CARRIES_TERMS and (first or not lagged):  # the sample's actuator terms, where
+                for l in range(BLOCK):  # a lane's actuator is not where the last step ended
+                    actuator = _actuation(WS, l, table, first, unlimited, law_in_loop,
+                                          delayed)[2]
+                    _keep_terms(WS, l, damper_terms(actuator, _damper_vector(WS, l)))
             for l in range(BLOCK):
-                target, actuator = _actuate(WS, l, table, first, unlimited, law_in_loop,
-                                            delayed)
-                middle, end = _lagged(target, actuator, WS[R_DECAY_HALF, l])
-                q = _damper_vector(WS, l)
-                x, vx, y, vy = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l]
-                z1, v1 = WS[R_Z1, l], WS[R_V1, l]
-                a1, b1 = _sample(WS, l, table, damper_force(vx - vy, actuator, q, table),
-                                 actuator, first, delayed, f0, f1, f2, f3, dt)
-                zm, vzm = hermite(WS[R_Z, l], WS[R_VZ, l], z1, v1, 0.5, dt)
-                x2, vx2, y2, vy2 = _advanced(x, vx, y, vy, 0.5 * dt, vx, vy, a1, b1)
-                a2, b2 = _rates(WS, l, x2, vx2, y2, vy2, zm, vzm,
-                                damper_force(vx2 - vy2, middle, q, table))
-                x3, vx3, y3, vy3 = _advanced(x, vx, y, vy, 0.5 * dt, vx2, vy2, a2, b2)
-                a3, b3 = _rates(WS, l, x3, vx3, y3, vy3, zm, vzm,
-                                damper_force(vx3 - vy3, middle, q, table))
-                x4, vx4, y4, vy4 = _advanced(x, vx, y, vy, dt, vx3, vy3, a3, b3)
-                a4, b4 = _rates(WS, l, x4, vx4, y4, vy4, z1, v1,
-                                damper_force(vx4 - vy4, end, q, table))
-                WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l] = _rk4_state(
-                    x, vx, y, vy, a1, a2, a3, a4, b1, b2, b3, b4, dt)
-                WS[R_ACTUATOR, l] = end
+                _rk4_lane(WS, l, table, first, unlimited, law_in_loop, delayed, f0, f1, f2, f3,
+                          dt)
         else:  # the force in lane loops of its own (``_stage_forces``), the stages in WS
             for l in range(BLOCK):  # the actuator at the sample, at mid-step and at the end
                 target, actuator = _actuate(WS, l, table, first, unlimited, law_in_loop,
