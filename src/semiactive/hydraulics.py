@@ -317,7 +317,7 @@ def near_laminar_opening_terms(opening, active_area, density, leakage_fraction,
     w = y (1 + b_1 y + (2 b_1^2 - b_2) y^2 + (5 b_1^3 - 5 b_1 b_2 + b_3) y^3), and
     F = A rho w / 2, written as the cubic in s (y = s A / S_0), whose chain from a stage's
     speed to its force is s^2 and two multiply-adds side by side, not a Horner chain through y.
-    opening : float - bypass opening k in [0, 1] [-]
+    opening : float - bypass opening k, from 0 (closed) to 1 [-]
     active_area : float - actuator area A [m^2]; density : float - oil density [kg/m^3]
     leakage_fraction : float - bypass area fraction open at k = 0 [-]
     valve_n, bypass_n : float - the sums s_n [m^2 (s/m)^(2n+1)]
