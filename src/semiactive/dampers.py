@@ -94,14 +94,15 @@ class Damper:
     coefficient makes the step too large)."""
     terms_law: ClassVar = None
     """Optional: the part of ``force_law`` that depends on the actuator state alone,
-    ``terms_law(actuator, q)`` -> a tuple of ``term_count`` floats, with
+    ``terms_law(actuator, q, table)`` -> a tuple of ``term_count`` floats, with
     ``force_of_terms_law(velocity, terms, q, table)`` the force from them:
-    ``force_law(v, a, q, table) == force_of_terms_law(v, terms_law(a, q), q, table)`` to the
-    bit (define ``force_law`` as that composition). The one-loop Runge-Kutta kernel then
+    ``force_law(v, a, q, table) == force_of_terms_law(v, terms_law(a, q, table), q, table)``
+    to the bit (define ``force_law`` as that composition). The Runge-Kutta kernel then
     computes the terms once per actuator state of a step (at the sample, mid-step and the end,
-    not once per stage) and, in a block whose every case lags (``time_constant`` > 0), takes
-    the sample's terms from the end of the step before. None: the actuator state is the one
-    term (``force_law`` itself)."""
+    not once per stage; in vector code where ``force_vectorises`` is False) and, in the one
+    lane loop of a vectorising force, in a block whose every case lags (``time_constant`` > 0),
+    takes the sample's terms from the end of the step before. None: the actuator state is the
+    one term (``force_law`` itself)."""
     force_of_terms_law: ClassVar = None
     term_count: ClassVar[int] = 0
 
@@ -322,9 +323,21 @@ def _hydraulic_target(demand, q):
 
 
 @numba.njit(inline="always")
+def _hydraulic_table_terms(opening, q, table):
+    return hydraulics.table_opening_terms(table, opening)
+
+
+@numba.njit(inline="always")
+def _hydraulic_table_force_of_terms(velocity, terms, q, table):
+    column, weight = terms
+    return -velocity * hydraulics.table_coefficient_of_terms(table, q[_SPEED_SCALE], velocity,
+                                                              column, weight)
+
+
+@numba.njit(inline="always")
 def _hydraulic_table_force(velocity, opening, q, table):
-    return -velocity * hydraulics.scaled_table_coefficient(table, q[_SPEED_SCALE], velocity,
-                                                            opening)
+    return _hydraulic_table_force_of_terms(velocity, _hydraulic_table_terms(opening, q, table),
+                                           q, table)
 
 
 @numba.njit(inline="always")
@@ -345,7 +358,7 @@ def _hydraulic_out_of_range(velocity, q):
 
 
 @numba.njit(inline="always")
-def _near_laminar_terms(opening, q):
+def _near_laminar_terms(opening, q, table):
     # the opening clamped as the table clamps it
     return hydraulics.near_laminar_opening_terms(
         min(max(opening, 0.0), 1.0), q[_AREA], q[_DENSITY], q[_LEAKAGE],
@@ -367,12 +380,14 @@ def _near_laminar_force_of_terms(velocity, terms, q, table):
 
 @numba.njit(inline="always")
 def _near_laminar_coefficient(velocity, opening, q, table):
-    return _near_laminar_coefficient_of_terms(velocity, _near_laminar_terms(opening, q), q)
+    return _near_laminar_coefficient_of_terms(velocity, _near_laminar_terms(opening, q, table),
+                                              q)
 
 
 @numba.njit(inline="always")
 def _near_laminar_force(velocity, opening, q, table):
-    return _near_laminar_force_of_terms(velocity, _near_laminar_terms(opening, q), q, table)
+    return _near_laminar_force_of_terms(velocity, _near_laminar_terms(opening, q, table), q,
+                                        table)
 
 
 
@@ -441,6 +456,9 @@ class Hydraulic(Damper):
     coefficient_law: ClassVar = staticmethod(_hydraulic_coefficient)
     out_of_range_law: ClassVar = staticmethod(_hydraulic_out_of_range)
     force_vectorises: ClassVar[bool] = False
+    terms_law: ClassVar = staticmethod(_hydraulic_table_terms)
+    force_of_terms_law: ClassVar = staticmethod(_hydraulic_table_force_of_terms)
+    term_count: ClassVar[int] = 2
 
     def __post_init__(self):
         check_fields(self, {

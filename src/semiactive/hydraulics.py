@@ -231,15 +231,35 @@ def scaled_table_coefficient(table, speed_scale, speed, opening):
     """``table_coefficient`` with the speed scale (rows - 1) / max_speed [s/m] given, as the
     engine gives it from the damper's vector: no division per lookup (one per lane and
     Runge-Kutta stage cost as much as the rest of the lookup's arithmetic)."""
-    rows, columns = table.shape
+    column, weight = table_opening_terms(table, opening)
+    return table_coefficient_of_terms(table, speed_scale, speed, column, weight)
+
+
+@numba.njit(inline="always")
+def table_opening_terms(table, opening):
+    """(j, t): the column j [-] of a ``damping_table`` at or below the ``opening``'s place on
+    its sqrt k axis, a whole number as a float, and the weight t in [0, 1] of the column after
+    it [-]; the opening [-] clamped to [0, 1]. The part of the lookup that depends on the
+    opening alone (its square root): a kernel computes it once per opening state of a step, in
+    vector code (inlined; no product in it feeds a sum, so no fast-math flag changes a bit)."""
+    columns = table.shape[1]
     u = math.sqrt(min(max(opening, 0.0), 1.0)) * (columns - 1)
     j = min(int(u), columns - 2)
-    t = u - j
+    return float(j), u - j
+
+
+@numba.njit(cache=True, fastmath=False)
+def table_coefficient_of_terms(table, speed_scale, speed, column, weight):
+    """c_eq [N s/m] from a ``damping_table``, bilinear in (|v|, sqrt k), at the ``speed`` [m/s]
+    (clamped to the table, scaled by ``speed_scale`` = (rows - 1) / max_speed [s/m]) and the
+    opening's ``table_opening_terms`` (``column``, ``weight``) [-]."""
+    rows = table.shape[0]
     s = min(abs(speed) * speed_scale, rows - 1.0)
     i = min(int(s), rows - 2)
     s -= i
+    t = weight
     # unsigned indices (never negative here): no wrap-around code for negative ones
-    i0, j0, one = np.uintp(i), np.uintp(j), np.uintp(1)
+    i0, j0, one = np.uintp(i), np.uintp(column), np.uintp(1)
     return ((1.0 - s) * ((1.0 - t) * table[i0, j0] + t * table[i0, j0 + one])
             + s * ((1.0 - t) * table[i0 + one, j0] + t * table[i0 + one, j0 + one]))
 

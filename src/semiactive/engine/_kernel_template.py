@@ -28,7 +28,9 @@ block size or the number of threads. The cases of a block share one damper table
   cubic Hermite interpolant of its samples (the same road model the EXACT maps assume).
   With a force law that vectorises (``Damper.force_vectorises``) the whole step is one lane
   loop, its stage states in registers; a table's force (its gathers stay scalar) runs in lane
-  loops of its own between the stages', which keep their states in the workspace.
+  loops of its own between the stages', which keep their states in the workspace. A damper's
+  actuator terms (``Damper.terms_law``) are computed once per actuator state of a step, in
+  vector code.
 
 The summary leaves out the warm-up, the first ``warm_steps`` samples: at step ``warm_steps``
 (the same for every lane, a branch outside the lane loops) every accumulator starts again
@@ -72,7 +74,7 @@ IMPORTABLE = True
 
 
 @numba.njit(inline="always")
-def damper_terms(actuator, q):
+def damper_terms(actuator, q, table):
     return (actuator,)
 
 
@@ -82,7 +84,7 @@ def damper_force_of_terms(velocity, terms, q, table):
 
 
 N_TERMS = 1
-CARRIES_TERMS = False
+DAMPER_HAS_TERMS = False
 INTEGRATOR = EXACT
 BLOCK = 16
 CHUNK = 32
@@ -106,12 +108,13 @@ R_FIRM_MAP = 72
 R_P = 104  # the law's parameters, then the damper's, then the metrics' accumulators
 R_Q = R_P + N_P
 R_ACC = R_Q + N_Q
-R_K_STATE = R_ACC + N_ACCUMULATORS  # Runge-Kutta: the stage state (x, x', y, y'), its
-R_K_ACTUATOR = R_K_STATE + 4  # damper force, the actuator at the sample, mid-step and end, the
-R_K_FORCE = R_K_ACTUATOR + 3  # road at mid-step (z, z') and the stages' accelerations
+R_K_STATE = R_ACC + N_ACCUMULATORS  # Runge-Kutta: the stage state (x, x', y, y'), the
+R_K_ACTUATOR = R_K_STATE + 4  # actuator at the sample and at the end, the stage's damper
+R_K_FORCE = R_K_ACTUATOR + 2  # force, the road at mid-step (z, z'), the stages' accelerations
 R_K_ROAD = R_K_FORCE + 1
 R_K_RATES = R_K_ROAD + 2
-R_TERMS = R_K_RATES + 6  # the damper's actuator terms at the end of the last step
+R_K_TERMS = R_K_RATES + 6  # the damper's actuator terms at the sample, mid-step and end
+R_TERMS = R_K_TERMS + 3 * N_TERMS  # one-loop step: the actuator terms the last step ended with
 ROWS = R_TERMS + N_TERMS
 
 
@@ -130,9 +133,10 @@ def _damper_vector(WS, l):
 
 
 @numba.njit(inline="always")
-def _carried_terms(WS, l):
+def _terms_at(WS, row, l):
+    """The damper's actuator terms of lane ``l`` kept from workspace row ``row`` on."""
     # <terms_tuple>
-    return (WS[R_TERMS, l],)
+    return (WS[row + 0, l],)
     # </terms_tuple>
 
 
@@ -328,14 +332,15 @@ def _rates(WS, l, x, vx, y, vy, zs, vzs, fd):
 
 
 @numba.njit(inline="always")
-def _stage_forces(WS, table, actuator_row):
-    """Every lane's damper force [N] at its Runge-Kutta stage state, with the actuator state
-    of workspace row ``actuator_row``, into row R_K_FORCE: a lane loop of its own, so that a
+def _stage_forces(WS, table, terms_row):
+    """Every lane's damper force [N] at its Runge-Kutta stage state, with the actuator terms
+    of workspace rows ``terms_row`` on, into row R_K_FORCE: a lane loop of its own, so that a
     force law that does not vectorise (a table's gathers) leaves the other phases vectorised
     and its lanes' independent lookups overlap."""
     for l in range(BLOCK):
-        WS[R_K_FORCE, l] = damper_force(WS[R_K_STATE + 1, l] - WS[R_K_STATE + 3, l],
-                                        WS[actuator_row, l], _damper_vector(WS, l), table)
+        WS[R_K_FORCE, l] = damper_force_of_terms(WS[R_K_STATE + 1, l] - WS[R_K_STATE + 3, l],
+                                                 _terms_at(WS, terms_row, l),
+                                                 _damper_vector(WS, l), table)
 
 
 @numba.njit(inline="always")
@@ -356,10 +361,10 @@ def _next_stage(WS, l, step, ax, ay):
 
 
 @numba.njit(inline="always")
-def _keep_terms(WS, l, terms):
-    """Keep the actuator ``terms`` of lane ``l`` for the next step's sample."""
+def _keep_terms(WS, row, l, terms):
+    """Keep the actuator ``terms`` of lane ``l`` in workspace rows ``row`` on."""
     for j in range(N_TERMS):
-        WS[R_TERMS + j, l] = terms[j]
+        WS[row + j, l] = terms[j]
 
 
 @numba.njit(inline="always")
@@ -367,7 +372,7 @@ def _rk4_lane(WS, l, table, first, unlimited, law_in_loop, delayed, f0, f1, f2, 
     """One Runge-Kutta step of lane ``l`` in registers, for a force law that vectorises: the
     law and the actuator at the sample, the damper's actuator terms (``damper_terms``) at the
     sample, mid-step and the end, the four stages, the streamed metrics and the new state.
-    A damper with terms of its own (``CARRIES_TERMS``) takes the sample's from the workspace:
+    A damper with terms of its own (``DAMPER_HAS_TERMS``) takes the sample's from the workspace:
     the last step's end terms, which are the sample's where the actuator lags (its state at the
     sample is the state the last step ended with, the same bits), else those the step computed
     before this loop; the first stage's force then does not wait for the law, which the stages
@@ -378,10 +383,10 @@ def _rk4_lane(WS, l, table, first, unlimited, law_in_loop, delayed, f0, f1, f2, 
     target, actuator = _actuate(WS, l, table, first, unlimited, law_in_loop, delayed)
     middle, end = _lagged(target, actuator, WS[R_DECAY_HALF, l])
     q = _damper_vector(WS, l)
-    terms = _carried_terms(WS, l) if CARRIES_TERMS else damper_terms(actuator, q)
-    terms_middle, terms_end = damper_terms(middle, q), damper_terms(end, q)
-    if CARRIES_TERMS:
-        _keep_terms(WS, l, terms_end)
+    terms = _terms_at(WS, R_TERMS, l) if DAMPER_HAS_TERMS else damper_terms(actuator, q, table)
+    terms_middle, terms_end = damper_terms(middle, q, table), damper_terms(end, q, table)
+    if DAMPER_HAS_TERMS:
+        _keep_terms(WS, R_TERMS, l, terms_end)
     x, vx, y, vy = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l]
     z1, v1 = WS[R_Z1, l], WS[R_V1, l]
     a1, b1 = _sample(WS, l, table, damper_force_of_terms(vx - vy, terms, q, table), actuator,
@@ -547,24 +552,28 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                 WS[R_VY, l] = _exact_row(WS, 3, l, firm, x, vx, y, vy, z, vz, z1, v1)
                 WS[R_ACTUATOR, l] = actuator
         elif FORCE_VECTORISES:  # the whole Runge-Kutta step in one lane loop, in registers
-            if CARRIES_TERMS and (first or not lagged):  # the sample's actuator terms, where
-                for l in range(BLOCK):  # a lane's actuator is not where the last step ended
+            if DAMPER_HAS_TERMS and (first or not lagged):  # the sample's actuator terms,
+                for l in range(BLOCK):  # where a lane's actuator is not where the last step ended
                     actuator = _actuation(WS, l, table, first, unlimited, law_in_loop,
                                           delayed)[2]
-                    _keep_terms(WS, l, damper_terms(actuator, _damper_vector(WS, l)))
+                    _keep_terms(WS, R_TERMS, l, damper_terms(actuator, _damper_vector(WS, l),
+                                                             table))
             for l in range(BLOCK):
                 _rk4_lane(WS, l, table, first, unlimited, law_in_loop, delayed, f0, f1, f2, f3,
                           dt)
         else:  # the force in lane loops of its own (``_stage_forces``), the stages in WS
-            for l in range(BLOCK):  # the actuator at the sample, at mid-step and at the end
+            for l in range(BLOCK):  # the actuator at the sample, at mid-step and at the end,
                 target, actuator = _actuate(WS, l, table, first, unlimited, law_in_loop,
-                                            delayed)
-                WS[R_K_ACTUATOR, l] = actuator
-                WS[R_K_ACTUATOR + 1, l], WS[R_K_ACTUATOR + 2, l] = _lagged(
-                    target, actuator, WS[R_DECAY_HALF, l])
+                                            delayed)  # and their terms, in vector code
+                middle, end = _lagged(target, actuator, WS[R_DECAY_HALF, l])
+                WS[R_K_ACTUATOR, l], WS[R_K_ACTUATOR + 1, l] = actuator, end
+                q = _damper_vector(WS, l)
+                _keep_terms(WS, R_K_TERMS, l, damper_terms(actuator, q, table))
+                _keep_terms(WS, R_K_TERMS + N_TERMS, l, damper_terms(middle, q, table))
+                _keep_terms(WS, R_K_TERMS + 2 * N_TERMS, l, damper_terms(end, q, table))
                 for j in range(4):
                     WS[R_K_STATE + j, l] = WS[R_X + j, l]
-            _stage_forces(WS, table, R_K_ACTUATOR)
+            _stage_forces(WS, table, R_K_TERMS)
             for l in range(BLOCK):
                 a1, b1 = _sample(WS, l, table, WS[R_K_FORCE, l], WS[R_K_ACTUATOR, l], first,
                                  delayed, f0, f1, f2, f3, dt)
@@ -572,17 +581,17 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                                                                WS[R_Z1, l], WS[R_V1, l], 0.5, dt)
                 WS[R_K_RATES, l], WS[R_K_RATES + 1, l] = a1, b1
                 _next_stage(WS, l, 0.5 * dt, a1, b1)
-            _stage_forces(WS, table, R_K_ACTUATOR + 1)
+            _stage_forces(WS, table, R_K_TERMS + N_TERMS)
             for l in range(BLOCK):
                 a2, b2 = _stage_rates(WS, l, WS[R_K_ROAD, l], WS[R_K_ROAD + 1, l])
                 WS[R_K_RATES + 2, l], WS[R_K_RATES + 3, l] = a2, b2
                 _next_stage(WS, l, 0.5 * dt, a2, b2)
-            _stage_forces(WS, table, R_K_ACTUATOR + 1)
+            _stage_forces(WS, table, R_K_TERMS + N_TERMS)
             for l in range(BLOCK):
                 a3, b3 = _stage_rates(WS, l, WS[R_K_ROAD, l], WS[R_K_ROAD + 1, l])
                 WS[R_K_RATES + 4, l], WS[R_K_RATES + 5, l] = a3, b3
                 _next_stage(WS, l, dt, a3, b3)
-            _stage_forces(WS, table, R_K_ACTUATOR + 2)
+            _stage_forces(WS, table, R_K_TERMS + 2 * N_TERMS)
             for l in range(BLOCK):
                 a4, b4 = _stage_rates(WS, l, WS[R_Z1, l], WS[R_V1, l])
                 a1, b1 = WS[R_K_RATES, l], WS[R_K_RATES + 1, l]
@@ -591,7 +600,7 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                 WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l] = _rk4_state(
                     WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l], a1, a2, a3, a4, b1, b2,
                     b3, b4, dt)
-                WS[R_ACTUATOR, l] = WS[R_K_ACTUATOR + 2, l]
+                WS[R_ACTUATOR, l] = WS[R_K_ACTUATOR + 1, l]
         if delay_steps > 0:  # this step's demand enters the delay line (every slot at first)
             slot = k % (delay_steps + 1)
             for s in range(0 if first else slot, delay_steps + 1 if first else slot + 1):

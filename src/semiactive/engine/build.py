@@ -206,12 +206,12 @@ def _terms_lines(damper_class):
         lines = ["damper_terms = _Damper.terms_law",
                  "damper_force_of_terms = _Damper.force_of_terms_law"]
     else:
-        lines = ["", "", '@numba.njit(inline="always")', "def damper_terms(actuator, q):",
+        lines = ["", "", '@numba.njit(inline="always")', "def damper_terms(actuator, q, table):",
                  "    return (actuator,)", "", "", '@numba.njit(inline="always")',
                  "def damper_force_of_terms(velocity, terms, q, table):",
                  "    return damper_force(velocity, terms[0], q, table)", "", ""]
     return lines + [f"N_TERMS = {term_count(damper_class)}",
-                    f"CARRIES_TERMS = {damper_class.terms_law is not None}"]
+                    f"DAMPER_HAS_TERMS = {damper_class.terms_law is not None}"]
 
 
 def term_count(damper_class) -> int:
@@ -321,7 +321,7 @@ def source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block=BL
     return _generate(_TEMPLATE, {
         "header": header, "law_tuple": _tuple_lines("R_P", n_p),
         "damper_tuple": _tuple_lines("R_Q", n_q),
-        "terms_tuple": _tuple_lines("R_TERMS", term_count(damper_class)),
+        "terms_tuple": _tuple_lines("row", term_count(damper_class)),
         "signals": _signal_lines(),
         "accumulate": accumulate, "finish": finish})
 
