@@ -241,9 +241,12 @@ def table_opening_terms(table, opening):
     its sqrt k axis, a whole number as a float, and the weight t in [0, 1] of the column after
     it [-]; the opening [-] clamped to [0, 1]. The part of the lookup that depends on the
     opening alone (its square root): a kernel computes it once per opening state of a step, in
-    vector code (inlined; no product in it feeds a sum, so no fast-math flag changes a bit)."""
+    vector code (inlined, with its caller's fast-math flags)."""
     columns = table.shape[1]
-    u = math.sqrt(min(max(opening, 0.0), 1.0)) * (columns - 1)
+    # the product rounded on its own, as a multiply-add of +0 (which LLVM keeps without the
+    # no-signed-zeros flag): a caller's ``contract`` cannot fuse it into ``u - j``, so every
+    # compilation gives the weight of the lookup's own arithmetic
+    u = _fused_multiply_add(math.sqrt(min(max(opening, 0.0), 1.0)), columns - 1.0, 0.0)
     j = min(int(u), columns - 2)
     return float(j), u - j
 
