@@ -71,21 +71,9 @@ DAMPER_HAS_RANGE = False
 ACTUATOR_IS_OPENING = False
 FORCE_VECTORISES = True
 IMPORTABLE = True
-
-
-@numba.njit(inline="always")
-def damper_terms(actuator, q, table):
-    return (actuator,)
-
-
-@numba.njit(inline="always")
-def damper_force_of_terms(velocity, terms, q, table):
-    return damper_force(velocity, terms[0], q, table)
-
-
+INTEGRATOR = EXACT
 N_TERMS = 1
 DAMPER_HAS_TERMS = False
-INTEGRATOR = EXACT
 BLOCK = 16
 CHUNK = 32
 N_ACCUMULATORS = 1
@@ -114,8 +102,25 @@ R_K_FORCE = R_K_ACTUATOR + 2  # force, the road at mid-step (z, z'), the stages'
 R_K_ROAD = R_K_FORCE + 1
 R_K_RATES = R_K_ROAD + 2
 R_K_TERMS = R_K_RATES + 6  # the damper's actuator terms at the sample, mid-step and end
-R_TERMS = R_K_TERMS + 3 * N_TERMS  # one-loop step: the actuator terms the last step ended with
-ROWS = R_TERMS + N_TERMS
+R_END_TERMS = R_K_TERMS + 2 * N_TERMS  # the end's, which the next step's sample reads
+ROWS = R_K_TERMS + 3 * N_TERMS
+
+
+@numba.njit(inline="always")
+def _actuator_as_term(actuator, q, table):
+    return (actuator,)
+
+
+@numba.njit(inline="always")
+def _force_of_actuator_term(velocity, terms, q, table):
+    return damper_force(velocity, terms[0], q, table)
+
+
+# the damper's actuator terms (``Damper.terms_law``), or the actuator state as the one term
+if DAMPER_HAS_TERMS:
+    damper_terms, damper_force_of_terms = _Damper.terms_law, _Damper.force_of_terms_law
+else:
+    damper_terms, damper_force_of_terms = _actuator_as_term, _force_of_actuator_term
 
 
 @numba.njit(inline="always")
@@ -383,10 +388,10 @@ def _rk4_lane(WS, l, table, first, unlimited, law_in_loop, delayed, f0, f1, f2, 
     target, actuator = _actuate(WS, l, table, first, unlimited, law_in_loop, delayed)
     middle, end = _lagged(target, actuator, WS[R_DECAY_HALF, l])
     q = _damper_vector(WS, l)
-    terms = _terms_at(WS, R_TERMS, l) if DAMPER_HAS_TERMS else damper_terms(actuator, q, table)
+    terms = _terms_at(WS, R_END_TERMS, l) if DAMPER_HAS_TERMS else damper_terms(actuator, q, table)
     terms_middle, terms_end = damper_terms(middle, q, table), damper_terms(end, q, table)
     if DAMPER_HAS_TERMS:
-        _keep_terms(WS, R_TERMS, l, terms_end)
+        _keep_terms(WS, R_END_TERMS, l, terms_end)
     x, vx, y, vy = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l]
     z1, v1 = WS[R_Z1, l], WS[R_V1, l]
     a1, b1 = _sample(WS, l, table, damper_force_of_terms(vx - vy, terms, q, table), actuator,
@@ -556,7 +561,7 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                 for l in range(BLOCK):  # where a lane's actuator is not where the last step ended
                     actuator = _actuation(WS, l, table, first, unlimited, law_in_loop,
                                           delayed)[2]
-                    _keep_terms(WS, R_TERMS, l, damper_terms(actuator, _damper_vector(WS, l),
+                    _keep_terms(WS, R_END_TERMS, l, damper_terms(actuator, _damper_vector(WS, l),
                                                              table))
             for l in range(BLOCK):
                 _rk4_lane(WS, l, table, first, unlimited, law_in_loop, delayed, f0, f1, f2, f3,
@@ -570,7 +575,7 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                 q = _damper_vector(WS, l)
                 _keep_terms(WS, R_K_TERMS, l, damper_terms(actuator, q, table))
                 _keep_terms(WS, R_K_TERMS + N_TERMS, l, damper_terms(middle, q, table))
-                _keep_terms(WS, R_K_TERMS + 2 * N_TERMS, l, damper_terms(end, q, table))
+                _keep_terms(WS, R_END_TERMS, l, damper_terms(end, q, table))
                 for j in range(4):
                     WS[R_K_STATE + j, l] = WS[R_X + j, l]
             _stage_forces(WS, table, R_K_TERMS)
@@ -591,7 +596,7 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                 a3, b3 = _stage_rates(WS, l, WS[R_K_ROAD, l], WS[R_K_ROAD + 1, l])
                 WS[R_K_RATES + 4, l], WS[R_K_RATES + 5, l] = a3, b3
                 _next_stage(WS, l, dt, a3, b3)
-            _stage_forces(WS, table, R_K_TERMS + 2 * N_TERMS)
+            _stage_forces(WS, table, R_END_TERMS)
             for l in range(BLOCK):
                 a4, b4 = _stage_rates(WS, l, WS[R_Z1, l], WS[R_V1, l])
                 a1, b1 = WS[R_K_RATES, l], WS[R_K_RATES + 1, l]

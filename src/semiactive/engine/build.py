@@ -194,24 +194,16 @@ def _header(family, on_off, damper_class, key):
         f"ACTUATOR_IS_OPENING = {bool(getattr(damper_class, 'actuator_is_opening', False))}",
         f"FORCE_VECTORISES = {bool(damper_class.force_vectorises)}",
         f"IMPORTABLE = {all(map(importable, family)) and importable(damper_class)}",
-        *_terms_lines(damper_class),
     ]
     return lines
 
 
 def _terms_lines(damper_class):
-    """The damper's actuator terms (``Damper.terms_law``) and its force from them, or, for a
-    damper without, the actuator state as the one term and its ``force_law``."""
-    if damper_class.terms_law is not None:
-        lines = ["damper_terms = _Damper.terms_law",
-                 "damper_force_of_terms = _Damper.force_of_terms_law"]
-    else:
-        lines = ["", "", '@numba.njit(inline="always")', "def damper_terms(actuator, q, table):",
-                 "    return (actuator,)", "", "", '@numba.njit(inline="always")',
-                 "def damper_force_of_terms(velocity, terms, q, table):",
-                 "    return damper_force(velocity, terms[0], q, table)", "", ""]
-    return lines + [f"N_TERMS = {term_count(damper_class)}",
-                    f"DAMPER_HAS_TERMS = {damper_class.terms_law is not None}"]
+    """The damper's actuator terms for the quarter car's kernel: whether it has terms of its
+    own (``Damper.terms_law``; the template binds them, or the actuator state as the one term)
+    and how many."""
+    return [f"N_TERMS = {term_count(damper_class)}",
+            f"DAMPER_HAS_TERMS = {damper_class.terms_law is not None}"]
 
 
 def term_count(damper_class) -> int:
@@ -317,7 +309,8 @@ def source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block=BL
     name)."""
     metric_header, accumulate, finish = _metric_lines(metrics)
     header = _common_header(family, on_off, damper_class, key, [
-        f"INTEGRATOR = {int(integrator)}"], block, n_p, n_q, metric_header)
+        f"INTEGRATOR = {int(integrator)}", *_terms_lines(damper_class)], block, n_p, n_q,
+        metric_header)
     return _generate(_TEMPLATE, {
         "header": header, "law_tuple": _tuple_lines("R_P", n_p),
         "damper_tuple": _tuple_lines("R_Q", n_q),
