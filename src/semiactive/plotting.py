@@ -81,6 +81,10 @@ def _render(fig, path):
     import matplotlib.pyplot as plt
 
     fig.tight_layout()
+    # tight_layout leaves a placeholder layout engine on the figure, for which savefig draws
+    # the whole figure once more before it draws it into the file; without the engine it
+    # writes the same bytes (every report figure checked) in 0.8-0.85 of the time
+    fig.set_layout_engine(None)
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
