@@ -87,3 +87,27 @@ def test_dop853_solves_what_has_no_closed_form(damper, road):
     result = sa.simulate(CAR, damper, sa.control.SignSwitching(), road, duration=0.2, dt=1e-3,
                          signals=["body_acceleration"], method="reference")
     assert result.provenance["integrator"] == reference.SOLVER_NAME
+
+
+def test_checking_the_switching_event_at_many_times_at_once_gives_the_bits_of_one_by_one(
+        monkeypatch):
+    """The closed form checks the law's switching event at CHECKS_AT_ONCE times in one
+    compiled call (``at_samples``); without it, call by call: the same switches, the same
+    bits; and the damper force over all samples at once is the law's, call by call."""
+    damper = sa.dampers.TwoState(22.0, 2200.0)
+    at_once = _sine_run(damper, sa.control.SignSwitching(), periods=6)
+    original = sa.engine.segments.CaseControl.switching_event
+
+    def one_by_one(self, demand, road):
+        event = original(self, demand, road)
+        del event.at_samples
+        return event
+    monkeypatch.setattr(sa.engine.segments.CaseControl, "switching_event", one_by_one)
+    singly = _sine_run(damper, sa.control.SignSwitching(), periods=6)
+    for name in SIGNALS:
+        np.testing.assert_array_equal(at_once[name], singly[name], err_msg=name)
+    velocity = at_once["body_velocity"][0] - at_once["wheel_velocity"][0]
+    actuator = at_once["damping_coefficient"][0]  # a two-state damper's state is its c
+    q, table = damper.vector(), damper.lookup_table()
+    assert np.array_equal(at_once["damper_force"][0], np.array(
+        [type(damper).force_law(v, a, q, table) for v, a in zip(velocity, actuator)]))

@@ -135,32 +135,45 @@ def _first_event(events, dense, at, t0, t1, step, state):
     (t0, t1], checking the event functions every ``step`` [s] and locating a crossing by
     Brent's method on the closed form (``dense``: states (5, n) at n times, ``at``: the state
     (5,) at one); (t1, empty arrays) when none fires."""
-    previous = [event(t0, state) for event in events]
+    previous = np.array([event(t0, state) for event in events])
     a = t0
     while a < t1:  # CHECKS_AT_ONCE check times evaluated in one call of the closed form
         times = np.minimum(a + step * np.arange(1, CHECKS_AT_ONCE + 1), t1)
         times = times[: int(np.searchsorted(times, t1)) + 1]
         states = dense(times)
-        for k, b in enumerate(times):
-            values = [event(b, states[:, k]) for event in events]
-            roots = [_root(event, at, a, b) if _fires(event, before, after) else None
-                     for event, before, after in zip(events, previous, values)]
-            found = [root for root in roots if root is not None]
-            if found:
-                first = min(found)
-                return first, [np.array([first]) if root == first else np.empty(0)
-                               for root in roots]
-            a, previous = float(b), values
+        values = np.array([_values_at(event, times, states) for event in events])
+        before = np.column_stack([previous, values[:, :-1]])
+        fires = np.array([_fires(event, b, v) for event, b, v in zip(events, before, values)])
+        crossed = np.flatnonzero(fires.any(axis=0))
+        if crossed.size:  # the first check interval where an event fires
+            k = int(crossed[0])
+            start = float(times[k - 1]) if k else a
+            roots = [_root(event, at, start, float(times[k])) if fires[j, k] else None
+                     for j, event in enumerate(events)]
+            first = min(root for root in roots if root is not None)
+            return first, [np.array([first]) if root == first else np.empty(0)
+                           for root in roots]
+        a, previous = float(times[-1]), values[:, -1]
     return t1, [np.empty(0) for _ in events]
 
 
-def _fires(event, before, after) -> bool:
-    """True when the event function's change from ``before`` to ``after`` crosses zero in the
-    event's direction (solve_ivp's rule; a function that stays at 0 does not fire)."""
+def _values_at(event, times, states):
+    """The event function at ``times`` (n,) [s] of the closed form's ``states`` (5, n): by its
+    ``at_samples`` where it has one (``segments.CaseControl.switching_event``: one compiled
+    call for all), else call by call."""
+    at_samples = getattr(event, "at_samples", None)
+    if at_samples is not None:
+        return at_samples(times, states)
+    return np.array([event(b, states[:, k]) for k, b in enumerate(times)])
+
+
+def _fires(event, before, after):
+    """Where the event function's change from ``before`` to ``after`` (arrays) crosses zero in
+    the event's direction (solve_ivp's rule; a function that stays at 0 does not fire)."""
     direction = getattr(event, "direction", 0.0)
-    up, down = before <= 0.0 <= after, before >= 0.0 >= after
-    crosses = up if direction > 0 else down if direction < 0 else up or down
-    return bool(crosses) and before != after
+    up, down = (before <= 0.0) & (0.0 <= after), (before >= 0.0) & (0.0 >= after)
+    crosses = up if direction > 0 else down if direction < 0 else up | down
+    return crosses & (before != after)
 
 
 def _root(event, at, a, b):

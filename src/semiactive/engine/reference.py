@@ -22,7 +22,8 @@ from .. import metrics
 from ..signals import evaluate
 from . import piecewise
 from .batch import RunPlan
-from .segments import ACTUATOR, CaseControl, evaluate_segments, integrate
+from .segments import (ACTUATOR, CaseControl, evaluate_segments, integrate,
+                       law_over_samples)
 
 SOLVER_NAME = "DOP853+events"
 CLOSED_FORM_NAME = "closed form (linear between switches, sine road)+events"
@@ -68,9 +69,8 @@ def simulate_case(plan: RunPlan, case: int):
     states, demand = evaluate_segments(segments, plan.time, 5)
     actuator = states[ACTUATOR]
     velocity = states[1] - states[3]
-    damper_force = np.array([force(v, a, q, table) for v, a in zip(velocity, actuator)])
-    coefficient = np.array([type(damper).coefficient_law(v, a, q, table)
-                            for v, a in zip(velocity, actuator)])
+    damper_force = law_over_samples(force, velocity, actuator, q, table)
+    coefficient = law_over_samples(type(damper).coefficient_law, velocity, actuator, q, table)
     exact = np.abs(velocity) > 0.0
     if type(damper).linear_in_velocity is False and not damper.active:
         coefficient[exact] = -damper_force[exact] / velocity[exact]

@@ -11,11 +11,16 @@ and no period); every other law is sampled on the time grid, as the kernel sampl
 
 from __future__ import annotations
 
+import functools
+
+import numba
 import numpy as np
+from numba.core import types
 from scipy.integrate import solve_ivp
 
+from .._compiled import keyed_numba_cache
 from ..control.base import on_off_demand, rate_limited
-from ..control.measurements import HEAVE_VELOCITY
+from ..control.measurements import HEAVE_VELOCITY, N_MEASUREMENTS
 from ..control.sensing import N_ESTIMATOR, measure
 from ..exceptions import SimulationError
 from .batch import RunPlan
@@ -28,6 +33,61 @@ SWITCH_OFFSET = 1e-300
 """The switching event fires when the switching function crosses -/+ max(hysteresis,
 SWITCH_OFFSET) in the leaving direction rather than 0: a car at rest (s identically 0) must not
 fire it forever."""
+
+
+_VECTOR, _TABLE = types.Array(types.float64, 1, "C"), types.Array(types.float64, 2, "C")
+_DAMPER_LAW = types.FunctionType(types.float64(types.float64, types.float64, _VECTOR, _TABLE))
+"""A damper's compiled law f(v, a, q, table) as a function argument: one compiled loop for
+every damper (numba turns each law into a pointer of this type), cached across processes
+(a dispatcher as an argument would be compiled, and cached anew, in every process)."""
+_SWITCHING_RULE = types.FunctionType(types.float64(types.UniTuple(types.float64,
+                                                                  N_MEASUREMENTS), _VECTOR))
+"""An on-off law's compiled switching function s(m, p) as a function argument."""
+
+
+def _law_over_samples(law, velocity, actuator, q, table):
+    out = np.empty(velocity.shape[0])
+    for i in range(velocity.shape[0]):
+        out[i] = law(velocity[i], actuator[i], q, table)
+    return out
+
+
+def _switching_over_samples(rule, p, sensing, states, z, car, levels, case):
+    estimator = np.zeros(N_ESTIMATOR)
+    out = np.empty(states.shape[1])
+    for k in range(states.shape[1]):
+        for j in range(N_ESTIMATOR):
+            estimator[j] = 0.0
+        m = measure(estimator, sensing, states[0, k], states[1, k], states[2, k], states[3, k],
+                    z[k], 0.0, 0.0, car[0], car[1], car[3], levels[0], levels[1], case, 0)
+        out[k] = rule(m, p)
+    return out
+
+
+@functools.cache
+def _compiled_loops():
+    """(law over samples, switching function over samples), compiled on first use (loaded
+    from the package's numba cache after the first run), not when the package is imported."""
+    with keyed_numba_cache():
+        law = numba.njit(types.float64[::1](_DAMPER_LAW, _VECTOR, _VECTOR, _VECTOR, _TABLE),
+                         cache=True)(_law_over_samples)
+        switching = numba.njit(types.float64[::1](_SWITCHING_RULE, _VECTOR, _VECTOR, _TABLE,
+                                                  _VECTOR, _VECTOR, _VECTOR, types.int64),
+                               cache=True)(_switching_over_samples)
+    return law, switching
+
+
+def _vector(values):
+    """``values`` as a writable C-contiguous float array, the type the compiled loops take."""
+    return np.array(values, dtype=float, order="C")
+
+
+def law_over_samples(law, velocity, actuator, q, table):
+    """``law(v, a, q, table)`` (a damper's compiled force or coefficient law, its unit) at
+    every sample of ``velocity`` [m/s] and ``actuator`` [its unit], (n,) arrays: the values
+    of its calls one by one, in one compiled loop instead of a Python call per sample."""
+    return _compiled_loops()[0](law, _vector(velocity), _vector(actuator), _vector(q),
+                                _vector(table))
 
 
 class CaseControl:
@@ -88,15 +148,28 @@ class CaseControl:
         """The law's switching function at ``state`` (ideal sensing; event location only)."""
         return self.rule(self._measure(0, state, z, (0.0, 0.0), np.zeros(N_ESTIMATOR)), self.p)
 
+    def switching_values(self, states, z):
+        """``switching_value`` at each column of ``states`` (>= 4, n) [m, m/s, m, m/s] on the
+        road heights ``z`` (n,) [m], in one compiled loop."""
+        return _compiled_loops()[1](self.rule, _vector(self.p), _vector(self.sensing),
+                                    _vector(states), _vector(z), _vector(self.car),
+                                    _vector(self.levels), self.case)
+
     def switching_event(self, demand, road):
-        """Terminal solve_ivp event where the on-off law leaves its current ``demand``."""
+        """Terminal solve_ivp event where the on-off law leaves its current ``demand``; its
+        ``at_samples(times, states)`` gives its values at many times at once (the closed-form
+        segments check it so, ``piecewise``)."""
         direction = 1.0 if demand > 0.5 else -1.0
         offset = max(self.hysteresis, SWITCH_OFFSET)
 
         def switch(t, s, *args):
             return self.switching_value(s, float(road.displacement(t))) - direction * offset
+
+        def at_samples(times, states):
+            return self.switching_values(states, road.displacement(times)) - direction * offset
         switch.terminal = True
         switch.direction = direction
+        switch.at_samples = at_samples
         return switch
 
 

@@ -28,6 +28,7 @@ from . import batch as batching
 from . import build
 from .fast import lane_cases
 from .kernel import N_FLAGS, pad_sections
+from .segments import law_over_samples
 
 BODY_METRICS: dict[str, tuple[str, str]] = {
     "seat_acceleration_rms": ("m/s^2", "RMS vertical acceleration at the seat"),
@@ -634,8 +635,8 @@ def _reference_signals(plan, case, states, demands, mechanics, road_at, forces, 
         law, damper_class = forces[j]
         q, table = controls[j].q, controls[j].table
         velocity = vx[:, j] - vy[:, j]
-        coefficient = np.array([damper_class.coefficient_law(v, a, q, table)
-                                for v, a in zip(velocity, actuator[:, j])])
+        coefficient = law_over_samples(damper_class.coefficient_law, velocity, actuator[:, j],
+                                       q, table)
         jerk = np.concatenate([[0.0], np.diff(point_acc[:, j]) / plan.dt])
         opening = (actuator[:, j] if getattr(damper_class, "actuator_is_opening", False)
                    else 0.0 * actuator[:, j])
