@@ -111,3 +111,25 @@ def test_checking_the_switching_event_at_many_times_at_once_gives_the_bits_of_on
     q, table = damper.vector(), damper.lookup_table()
     assert np.array_equal(at_once["damper_force"][0], np.array(
         [type(damper).force_law(v, a, q, table) for v, a in zip(velocity, actuator)]))
+
+
+@pytest.mark.parametrize("damper", [sa.dampers.Hydraulic(), sa.dampers.Active(),
+                                    sa.dampers.Continuous(22.0, 2200.0)],
+                         ids=["hydraulic", "active", "continuous"])
+def test_a_law_over_all_samples_at_once_gives_the_bits_of_its_calls_one_by_one(damper):
+    """``segments.law_over_samples`` (one compiled loop, the law a function argument) against
+    the law called sample by sample, for every law of a damper the reference reads, and a
+    plain Python callable, which it calls sample by sample."""
+    rng = np.random.default_rng(3)
+    velocity = rng.uniform(-2.0, 2.0, 500)
+    velocity[:3] = (0.0, -0.0, 1e-12)
+    levels = type(damper).level_coefficients(damper.vector())
+    actuator = rng.uniform(min(levels), max(levels), 500)
+    q, table = damper.vector(), damper.lookup_table()
+    cls = type(damper)
+    laws = [cls.force_law, cls.coefficient_law, reference.force_law(cls),
+            lambda v, a, q, table: 2.0 * v - a]
+    for law in laws:
+        expected = np.array([law(v, a, q, table) for v, a in zip(velocity, actuator)])
+        got = sa.engine.segments.law_over_samples(law, velocity, actuator, q, table)
+        assert np.array_equal(got, expected, equal_nan=True)

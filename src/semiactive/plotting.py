@@ -83,8 +83,11 @@ def _render(fig, path):
     fig.tight_layout()
     # tight_layout leaves a placeholder layout engine on the figure, for which savefig draws
     # the whole figure once more before it draws it into the file; without the engine it
-    # writes the same bytes (every report figure checked) in 0.8-0.85 of the time
-    fig.set_layout_engine(None)
+    # writes the same bytes (every report figure checked) in 0.8-0.85 of the time (with the
+    # rc settings that would make None mean an automatic layout engine turned off)
+    with matplotlib.rc_context({"figure.autolayout": False,
+                                "figure.constrained_layout.use": False}):
+        fig.set_layout_engine(None)
     fig.savefig(path, dpi=110)
     plt.close(fig)
 

@@ -16,6 +16,7 @@ import functools
 import numba
 import numpy as np
 from numba.core import types
+from numba.core.dispatcher import Dispatcher
 from scipy.integrate import solve_ivp
 
 from .._compiled import keyed_numba_cache
@@ -35,11 +36,11 @@ SWITCH_OFFSET) in the leaving direction rather than 0: a car at rest (s identica
 fire it forever."""
 
 
-_VECTOR, _TABLE = types.Array(types.float64, 1, "C"), types.Array(types.float64, 2, "C")
-_DAMPER_LAW = types.FunctionType(types.float64(types.float64, types.float64, _VECTOR, _TABLE))
-"""A damper's compiled law f(v, a, q, table) as a function argument: one compiled loop for
-every damper (numba turns each law into a pointer of this type), cached across processes
-(a dispatcher as an argument would be compiled, and cached anew, in every process)."""
+_VECTOR, _MATRIX = types.Array(types.float64, 1, "C"), types.Array(types.float64, 2, "C")
+_DAMPER_LAW = types.FunctionType(types.float64(types.float64, types.float64, _VECTOR, _MATRIX))
+"""A damper's compiled law f(v, a, q, table) as a function argument: numba passes each law
+as a pointer of this type, so one compiled loop serves every damper and is cached once (a
+dispatcher as the argument would be compiled, and cached anew, in every process)."""
 _SWITCHING_RULE = types.FunctionType(types.float64(types.UniTuple(types.float64,
                                                                   N_MEASUREMENTS), _VECTOR))
 """An on-off law's compiled switching function s(m, p) as a function argument."""
@@ -65,29 +66,44 @@ def _switching_over_samples(rule, p, sensing, states, z, car, levels, case):
 
 
 @functools.cache
-def _compiled_loops():
-    """(law over samples, switching function over samples), compiled on first use (loaded
-    from the package's numba cache after the first run), not when the package is imported."""
+def _compiled_law_loop():
+    """``_law_over_samples`` compiled on first use (loaded from the package's numba cache
+    after the first run), not when the package is imported."""
     with keyed_numba_cache():
-        law = numba.njit(types.float64[::1](_DAMPER_LAW, _VECTOR, _VECTOR, _VECTOR, _TABLE),
-                         cache=True)(_law_over_samples)
-        switching = numba.njit(types.float64[::1](_SWITCHING_RULE, _VECTOR, _VECTOR, _TABLE,
-                                                  _VECTOR, _VECTOR, _VECTOR, types.int64),
-                               cache=True)(_switching_over_samples)
-    return law, switching
+        return numba.njit(types.float64[::1](_DAMPER_LAW, _VECTOR, _VECTOR, _VECTOR, _MATRIX),
+                          cache=True)(_law_over_samples)
 
 
-def _vector(values):
-    """``values`` as a writable C-contiguous float array, the type the compiled loops take."""
-    return np.array(values, dtype=float, order="C")
+@functools.cache
+def _compiled_switching_loop():
+    """``_switching_over_samples`` compiled on first use, as ``_compiled_law_loop``."""
+    with keyed_numba_cache():
+        return numba.njit(types.float64[::1](_SWITCHING_RULE, _VECTOR, _VECTOR, _MATRIX,
+                                             _VECTOR, _VECTOR, _VECTOR, types.int64),
+                          cache=True)(_switching_over_samples)
+
+
+def _contiguous(values):
+    """``values`` as a writable C-contiguous float array (a copy only where it is not one),
+    the types the compiled loops take."""
+    return np.require(values, dtype=float, requirements=["C", "W"])
+
+
+def _compiled(function) -> bool:
+    """Whether ``function`` is a numba-compiled function (a law of the contract), which the
+    compiled loops take; any other callable is called sample by sample."""
+    return isinstance(function, Dispatcher)
 
 
 def law_over_samples(law, velocity, actuator, q, table):
-    """``law(v, a, q, table)`` (a damper's compiled force or coefficient law, its unit) at
-    every sample of ``velocity`` [m/s] and ``actuator`` [its unit], (n,) arrays: the values
-    of its calls one by one, in one compiled loop instead of a Python call per sample."""
-    return _compiled_loops()[0](law, _vector(velocity), _vector(actuator), _vector(q),
-                                _vector(table))
+    """``law(v, a, q, table)`` (a damper's force [N] or coefficient [N s/m] law) at every
+    sample of ``velocity`` [m/s] and ``actuator`` [the damper's actuator unit], (n,) arrays:
+    the values of its calls one by one, in one compiled loop instead of a Python call per
+    sample."""
+    if not _compiled(law):
+        return np.array([law(v, a, q, table) for v, a in zip(velocity, actuator)])
+    return _compiled_law_loop()(law, _contiguous(velocity), _contiguous(actuator),
+                                _contiguous(q), _contiguous(table))
 
 
 class CaseControl:
@@ -151,14 +167,18 @@ class CaseControl:
     def switching_values(self, states, z):
         """``switching_value`` at each column of ``states`` (>= 4, n) [m, m/s, m, m/s] on the
         road heights ``z`` (n,) [m], in one compiled loop."""
-        return _compiled_loops()[1](self.rule, _vector(self.p), _vector(self.sensing),
-                                    _vector(states), _vector(z), _vector(self.car),
-                                    _vector(self.levels), self.case)
+        if not _compiled(self.rule):
+            return np.array([self.switching_value(states[:, k], z[k])
+                             for k in range(states.shape[1])])
+        return _compiled_switching_loop()(self.rule, _contiguous(self.p),
+                                          _contiguous(self.sensing), _contiguous(states),
+                                          _contiguous(z), _contiguous(self.car),
+                                          _contiguous(self.levels), self.case)
 
     def switching_event(self, demand, road):
         """Terminal solve_ivp event where the on-off law leaves its current ``demand``; its
         ``at_samples(times, states)`` gives its values at many times at once (the closed-form
-        segments check it so, ``piecewise``)."""
+        segments check it so, ``piecewise``, up to 64 times a call)."""
         direction = 1.0 if demand > 0.5 else -1.0
         offset = max(self.hysteresis, SWITCH_OFFSET)
 
