@@ -1,30 +1,39 @@
 """The compiled engine against independent references: closed forms, the matrix exponential,
 scipy's solve_ivp with event location."""
 
+import math
+
 import numpy as np
 import pytest
 from scipy.linalg import expm
 
 import semiactive as sa
-from semiactive.engine.linear import _expm_batch, state_matrices
+from semiactive.engine.linear import exact_step_matrices, hermite_input_weights, state_matrices
 from semiactive.vehicle import transmissibility
 
 DEFAULT_DT = 5e-4
 
 
 def test_compiled_matrix_exponential_matches_scipy():
-    a, b = state_matrices(350.0, 30.0, 35373.0, 250000.0, 50.0, np.array([0.0, 2200.0, 3e4]))
+    values = (350.0, 30.0, 35373.0, 250000.0, 50.0, np.array([0.0, 2200.0, 3e4]))
+    a, b = state_matrices(*values)
     for dt in (1e-5, 5e-4, 5e-3):
         block = np.zeros((3, 8, 8))
         block[:, :4, :4] = a
         block[:, :4, 4] = b
         for j in range(4, 7):
             block[:, j, j + 1] = 1.0
-        ours = _expm_batch(np.ascontiguousarray(block * dt))
+        phi, gain = exact_step_matrices(*values, dt)
+        weights = hermite_input_weights(values[3], values[4], dt)
         for i in range(3):
             expected = expm(block[i] * dt)
-            np.testing.assert_allclose(ours[i], expected, rtol=1e-12,
+            moments = np.stack([expected[:4, 4 + j] * math.factorial(j) for j in range(4)],
+                               axis=-1)
+            # the Van Loan block's top rows are Phi and the moments that make G
+            np.testing.assert_allclose(phi[i], expected[:4, :4], rtol=1e-12,
                                        atol=1e-13 * np.abs(expected).max())
+            np.testing.assert_allclose(gain[i], moments @ weights, rtol=1e-12,
+                                       atol=1e-13 * np.abs(moments @ weights).max())
 
 
 @pytest.mark.parametrize("controller", [sa.control.Passive(), sa.control.SignSwitching()],

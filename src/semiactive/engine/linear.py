@@ -60,29 +60,36 @@ def hermite_input_weights(k2, c2, dt):
 def exact_step_matrices(m1, m2, k1, k2, c2, c, dt):
     """Exact one-step maps of the linear quarter car: s1 = Phi s0 + G d, d = (z0, z0', z1, z1').
 
-    Exact for a road that is a cubic between samples (fourth-order accurate otherwise). Uses the
-    Van Loan block exponential of [[A, b, 0..], [0, N]] with N the nilpotent shift generating
-    s^j / j!. Parameters as in ``state_matrices``; dt [s]. Returns Phi, G of shape (..., 4, 4).
+    Exact for a road that is a cubic between samples (fourth-order accurate otherwise). From the
+    top four rows of the Van Loan block exponential of [[A, b, 0..], [0, N]] with N the
+    nilpotent shift generating s^j / j! (``_van_loan_top_rows``). Parameters as in
+    ``state_matrices``; dt [s]. Returns Phi, G of shape (..., 4, 4).
     """
     a, b = state_matrices(m1, m2, k1, k2, c2, c)
-    block = np.zeros(a.shape[:-2] + (8, 8))
-    block[..., :4, :4] = a
-    block[..., :4, 4] = b
-    for j in range(4, 7):
-        block[..., j, j + 1] = 1.0
-    flat = np.ascontiguousarray((block * dt).reshape(-1, 8, 8))
-    exp = _expm_batch(flat).reshape(block.shape)
-    phi = exp[..., :4, :4]
-    # column 4 + j holds the integral of e^{A (dt - s)} b s^j / j!
-    moments = np.stack([exp[..., :4, 4 + j] * math.factorial(j) for j in range(4)], axis=-1)
-    gain = moments @ hermite_input_weights(k2, c2, dt)
-    return phi, gain
+    shape = a.shape[:-2]
+    m1, m2, k1, k2 = (np.broadcast_to(np.asarray(v, float), shape) for v in (m1, m2, k1, k2))
+    body_rate, wheel_rate = similarity_rates(m1, m2, k1, k2)
+    scales = np.stack([np.ones(shape), body_rate, np.ones(shape), wheel_rate, m2 * wheel_rate],
+                      axis=-1)
+    phi, moments = _van_loan_top_rows(np.ascontiguousarray(a.reshape(-1, 4, 4)),
+                                      np.ascontiguousarray(b.reshape(-1, 4)),
+                                      np.ascontiguousarray(scales.reshape(-1, 5)), float(dt))
+    gain = moments.reshape(shape + (4, 4)) @ hermite_input_weights(k2, c2, dt)
+    return phi.reshape(shape + (4, 4)), gain
 
 
 def eigenvalues(m1, m2, k1, k2, c2, c):
     """Eigenvalues of A(c) for arrays of parameters (shape (..., 4)) [1/s]."""
     a, _ = state_matrices(m1, m2, k1, k2, c2, c)
     return np.linalg.eigvals(a)
+
+
+def similarity_rates(m1, m2, k1, k2):
+    """(w1, w2) = (sqrt(k1 / m1), sqrt((k1 + k2) / m2)) [rad/s], the body's and the wheel's
+    natural rates, for arrays of parameters (as ``state_matrices``): the diagonal similarity
+    diag(1, w1, 1, w2) takes each displacement-velocity pair of A to one scale, on which
+    ``eigenvalue_bound`` bounds |lambda| and ``exact_step_matrices`` takes its exponential."""
+    return np.sqrt(k1 / m1), np.sqrt((k1 + k2) / m2)
 
 
 def eigenvalue_bound(m1, m2, k1, k2, c2, c):
@@ -93,65 +100,121 @@ def eigenvalue_bound(m1, m2, k1, k2, c2, c):
     the damping rates, a few times the fastest |lambda| for a car's usual values, for
     microseconds where the eigenvalues of 10,000 cases take tens of milliseconds."""
     m1, m2, k1, k2, c2, c = (np.asarray(v, float) for v in (m1, m2, k1, k2, c2, c))
-    w1, w2 = np.sqrt(k1 / m1), np.sqrt((k1 + k2) / m2)
+    w1, w2 = similarity_rates(m1, m2, k1, k2)
     body_row = w1 + 2.0 * c / m1 + k1 / (m1 * w2)
     wheel_row = k1 / (m2 * w1) + (2.0 * c + c2) / m2 + w2
     return np.maximum(body_row, wheel_row)
 
 
+_TAYLOR_DEGREE = 12
+"""Degree of the Taylor polynomial of the exponential: after scaling to a norm of at most
+``_SCALED_NORM``, its remainder is below 0.25^13 / 13! e^0.25 = 3.1e-18 of the result's scale."""
+_SCALED_NORM = 0.25
+
+
+@numba.njit(cache=True)
+def _van_loan_top_rows(a, b, scales, dt):
+    """(Phi, M): for each case i, Phi = exp(A dt) [-] and the moments M[:, j] =
+    int_0^dt e^{A (dt - s)} b s^j ds (j = 0..3) [units of b times s^(j + 1)] of A = a[i]
+    (4 x 4) and b = b[i] (4).
+
+    Both are the top four rows of the Van Loan exponential exp(X) of the 8 x 8 block X =
+    [[A, B], [0, N]] dt, B = b e_0^T and N the 4 x 4 shift (exp(N dt) carries dt^j / j!), whose
+    bottom rows are known: only the top rows are computed, by blocks (X11 = A dt, X12 = B dt,
+    X22 = N dt, each 4 x 4). X is first taken to one scale by the diagonal similarity D =
+    diag(scales[i, 0..3], scales[i, 4] (four times)), exp(X) = D exp(D^-1 X D) D^-1, which
+    for a car's A (``similarity_rates``) leaves a norm of a few tenths at a millisecond step:
+    no squaring where an unscaled X needs about seven. Then scaling and squaring with a
+    Taylor polynomial of degree ``_TAYLOR_DEGREE`` in Horner form. The tests check it against
+    scipy.linalg.expm of the whole block."""
+    n = a.shape[0]
+    phi = np.empty((n, 4, 4))
+    moments = np.empty((n, 4, 4))
+    y11, y12, r11, r12, r22 = (np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4)),
+                               np.empty((4, 4)), np.empty((4, 4)))
+    t11, t12, t22 = np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
+    for i in range(n):
+        d = scales[i]
+        input_scale = d[4]
+        norm = dt  # the rows of X22 (one entry dt each)
+        for r in range(4):
+            row = 0.0
+            for col in range(4):
+                y11[r, col] = a[i, r, col] * dt * d[col] / d[r]
+                y12[r, col] = 0.0
+                row += abs(y11[r, col])
+            y12[r, 0] = b[i, r] * dt * input_scale / d[r]
+            norm = max(norm, row + abs(y12[r, 0]))
+        squarings = int(math.ceil(math.log2(norm / _SCALED_NORM))) if norm > _SCALED_NORM else 0
+        shrink = 0.5**squarings
+        shift = dt * shrink  # the one entry of each of X22's rows 0..2
+        for r in range(4):
+            y12[r, 0] *= shrink
+            for col in range(4):
+                y11[r, col] *= shrink
+        _horner_exponential(y11, y12, shift, r11, r12, r22, t11, t12, t22)
+        for _ in range(squarings):  # exp(2 Y) = exp(Y)^2, block by block
+            _matmul_into(r11, r11, t11)
+            _matmul_into(r11, r12, t12)
+            _matmul_into(r12, r22, t22)
+            for r in range(4):
+                for col in range(4):
+                    t12[r, col] += t22[r, col]
+            _matmul_into(r22, r22, t22)
+            _copy_into(t11, r11)
+            _copy_into(t12, r12)
+            _copy_into(t22, r22)
+        factorial = 1.0
+        for col in range(4):
+            for r in range(4):
+                phi[i, r, col] = r11[r, col] * d[r] / d[col]
+                moments[i, r, col] = r12[r, col] * d[r] / input_scale * factorial
+            factorial *= col + 1.0
+    return phi, moments
+
+
+@numba.njit(cache=True)
+def _horner_exponential(y11, y12, shift, r11, r12, r22, t11, t12, t22):
+    """The blocks (r11, r12, r22) of exp(Y), Y = [[y11, y12], [0, shift N]] (y12 zero but
+    in column 0, N the 4 x 4 shift), by the Taylor polynomial I + Y/1 (I + Y/2 (I + ...)) in
+    Horner form, block by block; t11, t12, t22 are work space (4 x 4)."""
+    for r in range(4):
+        for col in range(4):
+            identity = 1.0 if r == col else 0.0
+            r11[r, col] = identity
+            r12[r, col] = 0.0
+            r22[r, col] = identity
+    for order in range(_TAYLOR_DEGREE, 0, -1):
+        inverse = 1.0 / order
+        _matmul_into(y11, r11, t11)
+        _matmul_into(y11, r12, t12)
+        for r in range(4):
+            for col in range(4):
+                t12[r, col] += y12[r, 0] * r22[0, col]
+                t22[r, col] = shift * r22[r + 1, col] if r < 3 else 0.0
+        for r in range(4):
+            for col in range(4):
+                identity = 1.0 if r == col else 0.0
+                r11[r, col] = t11[r, col] * inverse + identity
+                r12[r, col] = t12[r, col] * inverse
+                r22[r, col] = t22[r, col] * inverse + identity
+
+
 @numba.njit(cache=True)
 def _matmul_into(a, b, out):
-    n = a.shape[0]
-    for r in range(n):
-        for col in range(n):
+    """out = a b for 4 x 4 matrices."""
+    for r in range(4):
+        for col in range(4):
             total = 0.0
-            for j in range(n):
+            for j in range(4):
                 total += a[r, j] * b[j, col]
             out[r, col] = total
 
 
 @numba.njit(cache=True)
-def _expm_taylor(matrix):
-    """exp(matrix) by scaling and squaring with a 16th-order Taylor series in Horner form
-    (double precision for the well-scaled matrices of one simulation step; the tests check it
-    against scipy.linalg.expm)."""
-    n = matrix.shape[0]
-    norm = 0.0
-    for r in range(n):
-        row = 0.0
-        for col in range(n):
-            row += abs(matrix[r, col])
-        norm = max(norm, row)
-    squarings = int(math.ceil(math.log2(norm / 0.25))) if norm > 0.25 else 0
-    scaled = matrix / 2.0**squarings
-    result = np.eye(n)
-    buffer = np.empty((n, n))
-    for order in range(16, 0, -1):  # Horner: I + X/1 (I + X/2 (I + ...))
-        _matmul_into(scaled, result, buffer)
-        for r in range(n):
-            for col in range(n):
-                result[r, col] = buffer[r, col] / order + (1.0 if r == col else 0.0)
-    for _ in range(squarings):
-        _matmul_into(result, result, buffer)
-        _copy_into(buffer, result)
-    return result
-
-
-@numba.njit(cache=True)
 def _copy_into(source, out):
-    """out[:, :] = source, as loops: numba compiles a slice assignment's shape check for about
-    a second per use."""
-    for r in range(source.shape[0]):
-        for col in range(source.shape[1]):
+    """out[:, :] = source for 4 x 4 matrices, as loops: numba compiles a slice assignment's
+    shape check for about a second per use."""
+    for r in range(4):
+        for col in range(4):
             out[r, col] = source[r, col]
-
-
-@numba.njit(cache=True)
-def _expm_batch(blocks):
-    """exp of each matrix of ``blocks`` (n, m, m), one after the other: a batch has few distinct
-    matrices (one per car and damping level), and a parallel loop cost seconds of compilation
-    for microseconds of work."""
-    out = np.empty_like(blocks)
-    for i in range(blocks.shape[0]):
-        _copy_into(_expm_taylor(blocks[i]), out[i])
-    return out
