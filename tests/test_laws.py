@@ -3,12 +3,15 @@ reference solver for each law, the LQR design against an independent Lyapunov so
 clear errors for bad law parameters."""
 
 import dataclasses
+import itertools
+import warnings
 
 import numpy as np
 import pytest
 import scipy.linalg
 
 import semiactive as sa
+from semiactive.control import lqr_design
 from semiactive.exceptions import IncompatibleComponentsError, ParameterError
 
 C_MIN, C_MAX = 100.0, 3000.0
@@ -101,6 +104,46 @@ def test_clipped_lqr_gains_solve_the_riccati_equation_and_give_the_optimal_cost(
     np.testing.assert_allclose(cost, design.p, rtol=1e-7, atol=1e-9 * np.abs(design.p).max())
     np.testing.assert_allclose(sa.control.ClippedLQR(deflection_weight=2e4, tyre_weight=5e5)
                                .parameters(car), k)
+
+
+@pytest.mark.parametrize("weights", [(1.0, 1e4, 1e6, 0.0), (1.0, 1.0, 0.0, 0.0),
+                                     (0.0, 1e4, 1e6, 1e-6)], ids=["defaults", "light", "force"])
+def test_lqr_gains_do_not_change_when_every_weight_is_multiplied_by_one_factor(car, weights):
+    """J and c J have the same minimiser: weights of any magnitude give the same gains (the
+    solver once lost the solution below 1e-100 and gave gains that did not stabilise)."""
+    gain = lqr_design(car, *weights).gain
+    for factor in (1e-300, 1e-100, 1e100, 1e300):
+        np.testing.assert_allclose(lqr_design(car, *(factor * w for w in weights)).gain, gain,
+                                   rtol=0.0, atol=1e-12 * np.abs(gain).max())
+
+
+def test_lqr_weights_the_solver_cannot_solve_are_refused_by_name_without_its_warnings(car):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # scipy's LinAlgWarning, an overflow: none may escape
+        for weights in ((0.0, 0.0, 1e-12, 1.0), (1e-12, 0.0, 1e12, 0.0), (1e-12, 0.0, 0.0, 0.0),
+                        (0.0, 0.0, 1.7e308, 1.7e308), (1e-12, 1e300, 0.0, 1e-300)):
+            with pytest.raises(ParameterError, match="`acceleration_weight`=.*`force_weight`="):
+                lqr_design(car, *weights)
+    # what is accepted solves the Riccati equation and stabilises the car (checked here anew)
+    values = (0.0, 1e-200, 1.0, 1e200)
+    accepted = 0
+    for weights in itertools.product(values, repeat=4):
+        if weights[0] + weights[3] == 0.0:
+            continue
+        try:
+            design = lqr_design(car, *weights)
+        except ParameterError:
+            continue
+        accepted += 1
+        closed = design.a - np.outer(design.b, design.gain)
+        assert np.all(np.linalg.eigvals(closed).real < 0.0), weights
+        unit = dataclasses.replace(design, q=design.q / design.r, n=design.n / design.r,
+                                   r=1.0, p=design.p / design.r)
+        terms = (unit.a.T @ unit.p, np.outer(unit.p @ unit.b + unit.n, unit.p @ unit.b + unit.n),
+                 unit.q)
+        size = max(np.abs(term).max() for term in terms)
+        assert np.abs(unit.riccati_residual()).max() <= 1e-6 * size, weights
+    assert accepted > 0
 
 
 def _engine_and_reference(car, damper, law, road, dt, duration=None):

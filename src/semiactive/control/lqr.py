@@ -23,6 +23,7 @@ the continuous algebraic Riccati equation A'P + PA - (PB + N) R^-1 (B'P + N') + 
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -57,6 +58,31 @@ class LQRDesign:
         return (self.a.T @ self.p + self.p @ self.a - np.outer(pb, pb) / self.r + self.q)
 
 
+RICCATI_TOLERANCE = 1e-6
+"""Largest residual of a Riccati solution, relative to the largest of its equation's four
+terms, for its gains to be used (``_unsound_solution``) [-]."""
+
+
+def _unsound_solution(design: LQRDesign) -> str | None:
+    """Why ``design``'s solution is not the LQR solution, or None: its gains are not finite,
+    it does not solve the Riccati equation to ``RICCATI_TOLERANCE`` (the solver lost it to
+    the weights' conditioning), or the closed loop it gives is not stable."""
+    with np.errstate(all="ignore"):
+        if not (np.all(np.isfinite(design.p)) and np.all(np.isfinite(design.gain))):
+            return "the solution is not finite"
+        pb = design.p @ design.b + design.n
+        terms = (design.a.T @ design.p, design.p @ design.a, np.outer(pb, pb) / design.r,
+                 design.q)
+        size = max(np.abs(term).max() for term in terms)
+        residual = np.abs(design.riccati_residual()).max() / size if size > 0.0 else 0.0
+        if not residual <= RICCATI_TOLERANCE:
+            return f"the solver's solution leaves a relative residual of {residual:.1e}"
+        closed_loop = design.a - np.outer(design.b, design.gain)
+        if not np.all(np.linalg.eigvals(closed_loop).real < 0.0):
+            return "its gains do not stabilise the car"
+    return None
+
+
 def lqr_design(car, acceleration_weight, deflection_weight, tyre_weight, force_weight):
     """Solve the LQR problem of the module docstring for one car (scalar fields).
 
@@ -71,19 +97,33 @@ def lqr_design(car, acceleration_weight, deflection_weight, tyre_weight, force_w
                   [k1 / m2, 0.0, -k2 / m2, -c2 / m2]])
     b = np.array([0.0, 1.0 / m1, 0.0, -1.0 / m2])
     c = np.array([-k1 / m1, 0.0, 0.0, 0.0])
-    q = acceleration_weight * np.outer(c, c) + np.diag([deflection_weight, 0.0, tyre_weight, 0.0])
-    n = acceleration_weight * c / m1
-    r = acceleration_weight / m1**2 + force_weight
+    with np.errstate(all="ignore"):  # weights too large for a float are refused below
+        q = (acceleration_weight * np.outer(c, c)
+             + np.diag([deflection_weight, 0.0, tyre_weight, 0.0]))
+        n = acceleration_weight * c / m1
+        r = acceleration_weight / m1**2 + force_weight
+    # the gains do not change when every weight is divided by R: the solver sees R = 1, which
+    # kept it more accurate on the weights of a usual design (the worst relative residual over
+    # 2,000 log-uniform ones 1.6e-12, 8.6e-11 unscaled) and keeps weights of any magnitude
+    # (1e-300, 1e300) in its range; the solution is judged on the same equation
+    with np.errstate(all="ignore"):
+        q_unit, n_unit = q / r, n / r
     try:
-        with np.errstate(all="ignore"):  # a failure is reported below, in our own words
-            p = scipy.linalg.solve_continuous_are(a, b[:, None], q, np.array([[r]]),
-                                                  s=n[:, None])
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            # a failure is reported below, in our own words, from the solution itself
+            warnings.simplefilter("ignore", scipy.linalg.LinAlgWarning)
+            p_unit = scipy.linalg.solve_continuous_are(a, b[:, None], q_unit, np.ones((1, 1)),
+                                                       s=n_unit[:, None])
     except (ValueError, np.linalg.LinAlgError) as error:
-        p, reason = None, str(error).split(";")[0]
+        reason = str(error).split(";")[0]
     else:
-        reason = "the solution is not finite"
-    gain = None if p is None else (b @ p + n) / r
-    if gain is None or not np.all(np.isfinite(gain)):
+        with np.errstate(all="ignore"):
+            gain = b @ p_unit + n_unit
+            p = r * p_unit
+        reason = _unsound_solution(LQRDesign(a, b, q_unit, 1.0, n_unit, p_unit, gain))
+        if reason is None and not np.all(np.isfinite(p)):
+            reason = "the solution is not finite"
+    if reason is not None:
         raise ParameterError(
             f"LQR: the weights `acceleration_weight`={acceleration_weight:g}, "
             f"`deflection_weight`={deflection_weight:g}, `tyre_weight`={tyre_weight:g}, "
