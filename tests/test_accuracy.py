@@ -36,6 +36,24 @@ def test_compiled_matrix_exponential_matches_scipy():
                                        atol=1e-13 * np.abs(moments @ weights).max())
 
 
+def test_exact_maps_match_scipy_where_damping_dominates_the_natural_rates():
+    """A light car on a huge damper: the car's scales would raise the block's norm here (30
+    squarings to 39), so the maps are taken without them; with them G was 5e-4 off."""
+    values, dt = (0.382, 0.0418, 9.14, 2.08e8, 6.85e4, 8.72e7), 0.0234
+    a, b = state_matrices(*values)
+    block = np.zeros((8, 8))
+    block[:4, :4] = a
+    block[:4, 4] = b
+    for j in range(4, 7):
+        block[j, j + 1] = 1.0
+    expected = expm(block * dt)
+    moments = np.stack([expected[:4, 4 + j] * math.factorial(j) for j in range(4)], axis=-1)
+    gain = moments @ hermite_input_weights(values[3], values[4], dt)
+    ours_phi, ours_gain = exact_step_matrices(*values, dt)
+    assert np.abs(ours_phi - expected[:4, :4]).max() <= 1e-9 * np.abs(expected[:4, :4]).max()
+    assert np.abs(ours_gain - gain).max() <= 1e-6 * np.abs(gain).max()
+
+
 @pytest.mark.parametrize("controller", [sa.control.Passive(), sa.control.SignSwitching()],
                          ids=["passive", "semi-active"])
 def test_seed_chirp_within_half_a_percent_of_the_reference(car, two_state, controller):

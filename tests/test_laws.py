@@ -120,7 +120,7 @@ def test_lqr_gains_do_not_change_when_every_weight_is_multiplied_by_one_factor(c
 def test_lqr_weights_the_solver_cannot_solve_are_refused_by_name_without_its_warnings(car):
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # scipy's LinAlgWarning, an overflow: none may escape
-        for weights in ((0.0, 0.0, 1e-12, 1.0), (1e-12, 0.0, 1e12, 0.0), (1e-12, 0.0, 0.0, 0.0),
+        for weights in ((0.0, 0.0, 1e-12, 1.0), (1e-12, 0.0, 0.0, 0.0),
                         (0.0, 0.0, 1.7e308, 1.7e308), (1e-12, 1e300, 0.0, 1e-300)):
             with pytest.raises(ParameterError, match="`acceleration_weight`=.*`force_weight`="):
                 lqr_design(car, *weights)

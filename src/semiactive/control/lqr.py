@@ -53,9 +53,12 @@ class LQRDesign:
     gain: np.ndarray
 
     def riccati_residual(self) -> np.ndarray:
-        """A'P + PA - (PB + N) R^-1 (B'P + N') + Q (zero for the solution)."""
-        pb = self.p @ self.b + self.n
-        return (self.a.T @ self.p + self.p @ self.a - np.outer(pb, pb) / self.r + self.q)
+        """A'P + PA - (PB + N) R^-1 (B'P + N') + Q (zero for the solution), computed as R
+        times the residual of the equation divided by R (the products of weights near the
+        float range would overflow)."""
+        p, n, q = self.p / self.r, self.n / self.r, self.q / self.r
+        pb = p @ self.b + n
+        return self.r * (self.a.T @ p + p @ self.a - np.outer(pb, pb) + q)
 
 
 RICCATI_TOLERANCE = 1e-6

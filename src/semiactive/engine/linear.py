@@ -122,9 +122,9 @@ def _van_loan_top_rows(a, b, scales, dt):
     [[A, B], [0, N]] dt, B = b e_0^T and N the 4 x 4 shift (exp(N dt) carries dt^j / j!), whose
     bottom rows are known: only the top rows are computed, by blocks (X11 = A dt, X12 = B dt,
     X22 = N dt, each 4 x 4). X is first taken to one scale by the diagonal similarity D =
-    diag(scales[i, 0..3], scales[i, 4] (four times)), exp(X) = D exp(D^-1 X D) D^-1, which
-    for a car's A (``similarity_rates``) leaves a norm of a few tenths at a millisecond step:
-    no squaring where an unscaled X needs about seven. Then scaling and squaring with a
+    diag(scales[i, 0..3], scales[i, 4] (four times)), exp(X) = D exp(D^-1 X D) D^-1, where
+    that lowers its norm: for a car's A (``similarity_rates``) it leaves a few tenths at a
+    millisecond step, no squaring where an unscaled X needs about seven. Then scaling and squaring with a
     Taylor polynomial of degree ``_TAYLOR_DEGREE`` in Horner form. The tests check it against
     scipy.linalg.expm of the whole block."""
     n = a.shape[0]
@@ -133,18 +133,21 @@ def _van_loan_top_rows(a, b, scales, dt):
     y11, y12, r11, r12, r22 = (np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4)),
                                np.empty((4, 4)), np.empty((4, 4)))
     t11, t12, t22 = np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
+    unit, d = np.ones(5), np.empty(5)
     for i in range(n):
-        d = scales[i]
+        # the similarity where it lowers the norm; none where it would raise it (damping
+        # rates far above the natural ones, which it leaves out)
+        use = unit if _scaled_norm(a[i], b[i], unit, dt) < _scaled_norm(a[i], b[i], scales[i],
+                                                                           dt) else scales[i]
+        for j in range(5):
+            d[j] = use[j]
         input_scale = d[4]
-        norm = dt  # the rows of X22 (one entry dt each)
+        norm = _scaled_norm(a[i], b[i], d, dt)
         for r in range(4):
-            row = 0.0
             for col in range(4):
                 y11[r, col] = a[i, r, col] * dt * d[col] / d[r]
                 y12[r, col] = 0.0
-                row += abs(y11[r, col])
             y12[r, 0] = b[i, r] * dt * input_scale / d[r]
-            norm = max(norm, row + abs(y12[r, 0]))
         squarings = int(math.ceil(math.log2(norm / _SCALED_NORM))) if norm > _SCALED_NORM else 0
         shrink = 0.5**squarings
         shift = dt * shrink  # the one entry of each of X22's rows 0..2
@@ -171,6 +174,20 @@ def _van_loan_top_rows(a, b, scales, dt):
                 moments[i, r, col] = r12[r, col] * d[r] / input_scale * factorial
             factorial *= col + 1.0
     return phi, moments
+
+
+@numba.njit(cache=True)
+def _scaled_norm(a, b, d, dt):
+    """The largest absolute row sum of the Van Loan block X (``_van_loan_top_rows``) of A = a
+    (4 x 4) and b (4) taken by the similarity diag(d[0..3], d[4] four times): its rows of X22
+    hold dt each."""
+    norm = dt
+    for r in range(4):
+        row = abs(b[r] * dt * d[4] / d[r])
+        for col in range(4):
+            row += abs(a[r, col] * dt * d[col] / d[r])
+        norm = max(norm, row)
+    return norm
 
 
 @numba.njit(cache=True)
