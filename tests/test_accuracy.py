@@ -14,44 +14,40 @@ from semiactive.vehicle import transmissibility
 DEFAULT_DT = 5e-4
 
 
-def test_compiled_matrix_exponential_matches_scipy():
-    values = (350.0, 30.0, 35373.0, 250000.0, 50.0, np.array([0.0, 2200.0, 3e4]))
-    a, b = state_matrices(*values)
-    for dt in (1e-5, 5e-4, 5e-3):
-        block = np.zeros((3, 8, 8))
-        block[:, :4, :4] = a
-        block[:, :4, 4] = b
-        for j in range(4, 7):
-            block[:, j, j + 1] = 1.0
-        phi, gain = exact_step_matrices(*values, dt)
-        weights = hermite_input_weights(values[3], values[4], dt)
-        for i in range(3):
-            expected = expm(block[i] * dt)
-            moments = np.stack([expected[:4, 4 + j] * math.factorial(j) for j in range(4)],
-                               axis=-1)
-            # the Van Loan block's top rows are Phi and the moments that make G
-            np.testing.assert_allclose(phi[i], expected[:4, :4], rtol=1e-12,
-                                       atol=1e-13 * np.abs(expected).max())
-            np.testing.assert_allclose(gain[i], moments @ weights, rtol=1e-12,
-                                       atol=1e-13 * np.abs(moments @ weights).max())
-
-
-def test_exact_maps_match_scipy_where_damping_dominates_the_natural_rates():
-    """A light car on a huge damper: the car's scales would raise the block's norm here (30
-    squarings to 39), so the maps are taken without them; with them G was 5e-4 off."""
-    values, dt = (0.382, 0.0418, 9.14, 2.08e8, 6.85e4, 8.72e7), 0.0234
-    a, b = state_matrices(*values)
+def _scipy_maps(m1, m2, k1, k2, c2, c, dt):
+    """(Phi, G) of one car (scalar values) from scipy's expm of the whole Van Loan block."""
+    a, b = state_matrices(m1, m2, k1, k2, c2, c)
     block = np.zeros((8, 8))
     block[:4, :4] = a
     block[:4, 4] = b
     for j in range(4, 7):
         block[j, j + 1] = 1.0
     expected = expm(block * dt)
+    # the block's top rows are Phi and the moments that make G
     moments = np.stack([expected[:4, 4 + j] * math.factorial(j) for j in range(4)], axis=-1)
-    gain = moments @ hermite_input_weights(values[3], values[4], dt)
-    ours_phi, ours_gain = exact_step_matrices(*values, dt)
-    assert np.abs(ours_phi - expected[:4, :4]).max() <= 1e-9 * np.abs(expected[:4, :4]).max()
-    assert np.abs(ours_gain - gain).max() <= 1e-6 * np.abs(gain).max()
+    return expected[:4, :4], moments @ hermite_input_weights(k2, c2, dt)
+
+
+def test_compiled_matrix_exponential_matches_scipy():
+    car, coefficients = (350.0, 30.0, 35373.0, 250000.0, 50.0), np.array([0.0, 2200.0, 3e4])
+    for dt in (1e-5, 5e-4, 5e-3):
+        phi, gain = exact_step_matrices(*car, coefficients, dt)
+        for i, c in enumerate(coefficients):
+            expected_phi, expected_gain = _scipy_maps(*car, c, dt)
+            np.testing.assert_allclose(phi[i], expected_phi, rtol=1e-12,
+                                       atol=1e-13 * np.abs(expected_phi).max())
+            np.testing.assert_allclose(gain[i], expected_gain, rtol=1e-12,
+                                       atol=1e-13 * np.abs(expected_gain).max())
+
+
+def test_exact_maps_match_scipy_where_damping_dominates_the_natural_rates():
+    """A light car on a huge damper: the car's scales would raise the block's norm here (30
+    squarings to 39), so the maps are taken without them; with them G was 5e-4 off."""
+    values, dt = (0.382, 0.0418, 9.14, 2.08e8, 6.85e4, 8.72e7), 0.0234
+    expected_phi, expected_gain = _scipy_maps(*values, dt)
+    phi, gain = exact_step_matrices(*values, dt)
+    assert np.abs(phi - expected_phi).max() <= 1e-9 * np.abs(expected_phi).max()
+    assert np.abs(gain - expected_gain).max() <= 1e-6 * np.abs(expected_gain).max()
 
 
 @pytest.mark.parametrize("controller", [sa.control.Passive(), sa.control.SignSwitching()],

@@ -105,11 +105,10 @@ def lqr_design(car, acceleration_weight, deflection_weight, tyre_weight, force_w
              + np.diag([deflection_weight, 0.0, tyre_weight, 0.0]))
         n = acceleration_weight * c / m1
         r = acceleration_weight / m1**2 + force_weight
-    # the gains do not change when every weight is divided by R: the solver sees R = 1, which
-    # kept it more accurate on the weights of a usual design (the worst relative residual over
-    # 2,000 log-uniform ones 1.6e-12, 8.6e-11 unscaled) and keeps weights of any magnitude
-    # (1e-300, 1e300) in its range; the solution is judged on the same equation
-    with np.errstate(all="ignore"):
+        # the gains do not change when every weight is divided by R: the solver sees R = 1,
+        # which kept it more accurate on the weights of a usual design (the worst relative
+        # residual over 2,000 log-uniform ones 1.6e-12, 8.6e-11 unscaled) and keeps weights of
+        # any magnitude (1e-300, 1e300) in its range; the solution is judged on that equation
         q_unit, n_unit = q / r, n / r
     try:
         with np.errstate(all="ignore"), warnings.catch_warnings():

@@ -124,37 +124,30 @@ def _van_loan_top_rows(a, b, scales, dt):
     X22 = N dt, each 4 x 4). X is first taken to one scale by the diagonal similarity D =
     diag(scales[i, 0..3], scales[i, 4] (four times)), exp(X) = D exp(D^-1 X D) D^-1, where
     that lowers its norm: for a car's A (``similarity_rates``) it leaves a few tenths at a
-    millisecond step, no squaring where an unscaled X needs about seven. Then scaling and squaring with a
-    Taylor polynomial of degree ``_TAYLOR_DEGREE`` in Horner form. The tests check it against
-    scipy.linalg.expm of the whole block."""
+    millisecond step, no squaring where an unscaled X needs about seven. Then scaling and
+    squaring with a Taylor polynomial of degree ``_TAYLOR_DEGREE`` in Horner form. The tests
+    check it against scipy.linalg.expm of the whole block."""
     n = a.shape[0]
     phi = np.empty((n, 4, 4))
     moments = np.empty((n, 4, 4))
-    y11, y12, r11, r12, r22 = (np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4)),
-                               np.empty((4, 4)), np.empty((4, 4)))
+    y11, r11, r12, r22 = np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
     t11, t12, t22 = np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
-    unit, d = np.ones(5), np.empty(5)
+    y12 = np.empty(4)  # X12's one column that is not zero
+    unit = np.ones(5)
     for i in range(n):
         # the similarity where it lowers the norm; none where it would raise it (damping
         # rates far above the natural ones, which it leaves out)
-        use = unit if _scaled_norm(a[i], b[i], unit, dt) < _scaled_norm(a[i], b[i], scales[i],
-                                                                           dt) else scales[i]
-        for j in range(5):
-            d[j] = use[j]
+        unit_norm, car_norm = (_scaled_norm(a[i], b[i], unit, dt),
+                               _scaled_norm(a[i], b[i], scales[i], dt))
+        d, norm = (unit, unit_norm) if unit_norm < car_norm else (scales[i], car_norm)
         input_scale = d[4]
-        norm = _scaled_norm(a[i], b[i], d, dt)
-        for r in range(4):
-            for col in range(4):
-                y11[r, col] = a[i, r, col] * dt * d[col] / d[r]
-                y12[r, col] = 0.0
-            y12[r, 0] = b[i, r] * dt * input_scale / d[r]
         squarings = int(math.ceil(math.log2(norm / _SCALED_NORM))) if norm > _SCALED_NORM else 0
         shrink = 0.5**squarings
         shift = dt * shrink  # the one entry of each of X22's rows 0..2
         for r in range(4):
-            y12[r, 0] *= shrink
             for col in range(4):
-                y11[r, col] *= shrink
+                y11[r, col] = a[i, r, col] * dt * d[col] / d[r] * shrink
+            y12[r] = b[i, r] * dt * input_scale / d[r] * shrink
         _horner_exponential(y11, y12, shift, r11, r12, r22, t11, t12, t22)
         for _ in range(squarings):  # exp(2 Y) = exp(Y)^2, block by block
             _matmul_into(r11, r11, t11)
@@ -192,9 +185,10 @@ def _scaled_norm(a, b, d, dt):
 
 @numba.njit(cache=True)
 def _horner_exponential(y11, y12, shift, r11, r12, r22, t11, t12, t22):
-    """The blocks (r11, r12, r22) of exp(Y), Y = [[y11, y12], [0, shift N]] (y12 zero but
-    in column 0, N the 4 x 4 shift), by the Taylor polynomial I + Y/1 (I + Y/2 (I + ...)) in
-    Horner form, block by block; t11, t12, t22 are work space (4 x 4)."""
+    """The blocks (r11, r12, r22) of exp(Y), Y = [[y11, y12 e_0^T], [0, shift N]] (y12 the
+    one column of that block that is not zero, N the 4 x 4 shift), by the Taylor polynomial
+    I + Y/1 (I + Y/2 (I + ...)) in Horner form, block by block; t11, t12, t22 are work space
+    (4 x 4)."""
     for r in range(4):
         for col in range(4):
             identity = 1.0 if r == col else 0.0
@@ -207,7 +201,7 @@ def _horner_exponential(y11, y12, shift, r11, r12, r22, t11, t12, t22):
         _matmul_into(y11, r12, t12)
         for r in range(4):
             for col in range(4):
-                t12[r, col] += y12[r, 0] * r22[0, col]
+                t12[r, col] += y12[r] * r22[0, col]
                 t22[r, col] = shift * r22[r + 1, col] if r < 3 else 0.0
         for r in range(4):
             for col in range(4):
