@@ -363,3 +363,25 @@ def test_gamt_and_its_inverse_refuse_what_is_not_a_damping(value):
         assert np.all(np.isfinite(out)) and np.all(np.asarray(out) >= 0)
     with pytest.raises(ParameterError, match="`car`"):
         sa.gamt("goszczak2020", 1000.0)
+
+
+@given(value=numbers(), rule=st.sampled_from(["positive", "non_negative", "finite", "fraction"]),
+       kind=st.sampled_from([None, "mass", "damping", "time_constant", "flow_number"]))
+def test_a_plain_number_is_checked_as_its_array_is(value, rule, kind):
+    """A Python float or int takes ``check_number``'s plain-arithmetic path (a batch builds a
+    scalar copy of a component per distinct case); it must give what the array path gives for
+    the same value: the same float, or a refusal, with the same message for a float."""
+    from semiactive._validation import check_number
+
+    def outcome(given_value):
+        try:
+            return check_number("Owner", "field", given_value, rule, kind=kind)
+        except ParameterError as error:
+            return error
+    plain, array = outcome(value), outcome(np.asarray(value))
+    if isinstance(array, ParameterError):
+        assert isinstance(plain, ParameterError)
+        if isinstance(value, float):
+            assert str(plain) == str(array)
+    else:
+        assert type(plain) is float and plain == array

@@ -74,6 +74,9 @@ def check_number(owner: str, name: str, value, rule: str = "finite", unit: str =
     kind : str or None - the physical quantity (a key of ``SENSIBLE``) whose range every
         element's magnitude must lie in; None checks no range
     """
+    plain = _plain_scalar(value, rule, kind)
+    if plain is not None:
+        return plain
     where = f"{owner}: `{name}`"
     unit = unit or (SENSIBLE[kind][2] if kind else "")
     array = _as_float_array(where, value, unit)
@@ -102,6 +105,32 @@ def check_number(owner: str, name: str, value, rule: str = "finite", unit: str =
     return array
 
 
+def _plain_scalar(value, rule, kind):
+    """``value`` as the float ``check_number`` returns for it when it is a Python float or int
+    (not a bool) that is finite, keeps ``rule`` and lies in the sensible range of ``kind``;
+    None otherwise, and the array path then says what is wrong. The same tests in plain Python
+    arithmetic: a batch builds one scalar copy of a component per distinct case, and each
+    copy's fields are checked in about a microsecond each instead of tens."""
+    if isinstance(value, bool) or not isinstance(value, (float, int)):
+        return None
+    try:
+        number = float(value)
+    except OverflowError:
+        return None
+    if not (math.isfinite(number) and _RULES[rule][0](number)):
+        return None
+    if kind is not None and _outside_range(abs(number), kind):
+        return None
+    return number
+
+
+def _outside_range(magnitude, kind):
+    """Where the ``magnitude`` (a float or an array) lies outside the sensible range of
+    ``kind`` (``SENSIBLE``): above its largest value, or nonzero below its smallest."""
+    low, high = SENSIBLE[kind][:2]
+    return (magnitude > high) | ((magnitude > 0) & (magnitude < low))
+
+
 def _as_float_array(where, value, unit):
     """``value`` as a float64 array, refusing booleans, complex numbers and non-numbers."""
     in_unit = f" in {unit}" if unit else ""
@@ -128,8 +157,7 @@ def _as_float_array(where, value, unit):
 def _check_range(where, value, array, kind):
     """Refuse magnitudes outside the sensible range of ``kind`` (``SENSIBLE``)."""
     low, high, unit, usual = SENSIBLE[kind]
-    magnitude = np.abs(array)
-    bad = (magnitude > high) | ((magnitude > 0) & (magnitude < low))
+    bad = _outside_range(np.abs(array), kind)
     if np.any(bad):
         first = array.flat[int(np.flatnonzero(bad)[0])].item()
         allowed = f"{low:g} to {high:g}" if low > 0 else f"at most {high:g}"
@@ -143,6 +171,8 @@ def _check_range(where, value, array, kind):
 def broadcast_shape(owner: str, what: str, shapes: dict) -> tuple[int, ...]:
     """The broadcast shape of ``shapes`` ({name: shape}), refusing shapes that do not
     broadcast together; ``what`` names them in the message (e.g. "the array fields")."""
+    if not any(shapes.values()):  # every one a scalar
+        return ()
     try:
         return np.broadcast_shapes(*shapes.values())
     except ValueError:
@@ -156,7 +186,13 @@ def check_shapes(owner: str, component, names) -> tuple[int, ...]:
     """The broadcast shape of the fields ``names`` of ``component`` (its batch shape),
     refusing shapes that do not broadcast together, as ``simulate`` would."""
     return broadcast_shape(owner, "the array fields",
-                           {name: np.shape(getattr(component, name)) for name in names})
+                           {name: _shape(getattr(component, name)) for name in names})
+
+
+def _shape(value) -> tuple[int, ...]:
+    """The shape of a field's value: () for a float without asking numpy (a batch checks one
+    scalar copy of a component per distinct case)."""
+    return () if type(value) is float else np.shape(value)
 
 
 def check_fields(component, rules) -> None:
