@@ -11,6 +11,7 @@ nav:
       - Optimising comfort and road holding: optimize.md
       - How to choose a control law: choosing_a_law.md
       - The engine, and extending it: engine.md
+      - The engine's speed, session by session: speed_log.md
       - Inputs, errors and warnings: inputs.md
       - Ride indicators: indicators.md
       - Every control law compared: compare.md

@@ -9,11 +9,11 @@ from __future__ import annotations
 import dataclasses
 import os
 import pathlib
-import time
 
 import numpy as np
 
 import baseline
+from common import paired
 import semiactive as sa
 from semiactive.engine import batch, fast
 
@@ -25,24 +25,6 @@ FLOPS_PER_CASE_STEP = 150
 """Floating-point operations of one case-step of the seed's case with the RMS body
 acceleration only: the two exact maps (2 x 32 multiply-adds = 128), the accelerations, the law
 and the accumulator (about 22)."""
-
-
-def paired(baseline_call, candidate_call, pairs=7):
-    """(median of time(baseline) / time(candidate) over interleaved pairs, median baseline
-    time [s], median candidate time [s]): robust to other load, which hits both alike."""
-    baseline_call()
-    candidate_call()
-    ratios, base, cand = [], [], []
-    for _ in range(pairs):
-        start = time.perf_counter()
-        baseline_call()
-        middle = time.perf_counter()
-        candidate_call()
-        end = time.perf_counter()
-        ratios.append((middle - start) / (end - middle))
-        base.append(middle - start)
-        cand.append(end - middle)
-    return float(np.median(ratios)), float(np.median(base)), float(np.median(cand))
 
 
 def fp64_peak():

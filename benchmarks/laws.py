@@ -4,12 +4,10 @@ library against the seed's law on the same damper, all in the same run."""
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
 import legacy_kernel
-from common import best_time
+from common import best_time, paired
 import semiactive as sa
 from semiactive.engine import batch, fast
 from semiactive.engine.kernel import pad_sections
@@ -45,21 +43,6 @@ def _legacy_inputs(car, c_max):
         static_load=static, comfort=np.empty((n, 3)), dt=DT)
 
 
-def _paired_ratio(baseline, candidate, pairs=7):
-    """Median over interleaved runs of time(baseline) / time(candidate): robust to the load
-    of other processes, which hits both alike within a pair."""
-    baseline()
-    candidate()
-    ratios = []
-    for _ in range(pairs):
-        start = time.perf_counter()
-        baseline()
-        middle = time.perf_counter()
-        candidate()
-        ratios.append((middle - start) / (time.perf_counter() - middle))
-    return float(np.median(ratios))
-
-
 def bench_contract():
     """The seed's case on the contract's kernel and on the pre-contract kernel, same inputs:
     the kernel calls alone (paired), and the whole simulate() call."""
@@ -71,7 +54,7 @@ def bench_contract():
                       duration=DURATION, dt=DT, signals=[], integrator="auto",
                       initial_state=None, comfort_weighting="Wk")
     kernel, arguments, outputs = fast.prepare(plan)
-    ratio = _paired_ratio(lambda: legacy_kernel.run_batch(**inputs), lambda: kernel(*arguments))
+    ratio = paired(lambda: legacy_kernel.run_batch(**inputs), lambda: kernel(*arguments))[0]
     legacy = best_time(lambda: legacy_kernel.run_batch(**inputs))
     engine = best_time(lambda: kernel(*arguments))
     whole = best_time(lambda: sa.simulate(car, damper, sa.control.SignSwitching(),
@@ -125,7 +108,7 @@ def bench_laws():
         out[f"{label}: SignSwitching case_steps_per_second"] = steps / best_time(seed, 2)
         for name, law in LAWS.items():
             if name != "SignSwitching":
-                out[f"{label}: {name}"] = _paired_ratio(seed, run(law), pairs=3)
+                out[f"{label}: {name}"] = paired(seed, run(law), pairs=3)[0]
     active = best_time(lambda: sa.simulate(car, sa.dampers.Active(max_force=np.linspace(
         2e3, 8e3, N_LAW_CASES)), sa.control.ActiveLQR(), road, dt=DT, signals=[]), repeats=2)
     out["Active: ActiveLQR case_steps_per_second"] = steps / active

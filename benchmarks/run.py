@@ -13,9 +13,9 @@ from scipy.integrate import solve_ivp
 
 import semiactive as sa
 from cars import bench as bench_cars
-from common import best_time
+from common import best_time, paired
 from gamt_sweep import bench as bench_gamt_sweep
-from engine import bench_engine, bench_roads_and_dampers, paired
+from engine import bench_engine, bench_roads_and_dampers
 from laws import bench_contract, bench_laws
 from profile_file import bench as bench_profile_file
 from sweeps import bench as bench_sweeps

@@ -90,8 +90,8 @@ class Batch:
         if rows.shape[1] == 0:
             variants = [tuple(components.values())]
         else:
-            first = [int(np.flatnonzero(index == r)[0]) for r in range(len(rows))]
-            variants = [tuple(self.component(prefix, c, case)
+            first = np.unique(index, return_index=True)[1]  # each row's first case
+            variants = [tuple(self.component(prefix, c, int(case))
                               for prefix, c in components.items()) for case in first]
             index = index.astype(np.int64)
         self._variants[key] = (tuple(components.values()), variants, index)

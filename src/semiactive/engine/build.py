@@ -385,7 +385,7 @@ class BatchKernel:
     which thread ran a block.
 
     A thread pool instead of a ``prange`` loop: the parallel loop's own compilation cost
-    about a third of each kernel's, and it ran no faster (docs/engine.md)."""
+    about a third of each kernel's, and it ran no faster (docs/speed_log.md)."""
 
     run_block: numba.core.registry.CPUDispatcher
     block: int
@@ -587,7 +587,7 @@ def vectorising_optimisation():
     """numba's "max" optimisation (``NUMBA_OPT=max``: its first pass, which inlines, run at
     -O3 with loop vectorisation, before the full pass) for the compilations inside. That first
     pass is what turns a kernel's lane loops into vector code: at numba's default level the
-    same ``run_block`` ran 2.4-2.7x slower, its lane loops scalar (docs/engine.md). numba reads
+    same ``run_block`` ran 2.4-2.7x slower, its lane loops scalar (docs/speed_log.md). numba reads
     ``NUMBA_OPT`` once per process, into two settings of its code generator, which this sets
     for the time of a kernel's compilation only (in a worker and in a process that compiles
     one itself alike, so that both give the same machine code), leaving the user's own numba
