@@ -6,6 +6,7 @@ in ``test_road_inputs.py``, the command line in ``test_cli_inputs.py``.
 """
 
 import dataclasses
+import math
 import warnings
 
 import numpy as np
@@ -365,23 +366,60 @@ def test_gamt_and_its_inverse_refuse_what_is_not_a_damping(value):
         sa.gamt("goszczak2020", 1000.0)
 
 
-@given(value=numbers(), rule=st.sampled_from(["positive", "non_negative", "finite", "fraction"]),
-       kind=st.sampled_from([None, "mass", "damping", "time_constant", "flow_number"]))
-def test_a_plain_number_is_checked_as_its_array_is(value, rule, kind):
+RULES = ["positive", "non_negative", "finite", "fraction"]
+
+
+def _checked(value, rule, kind):
+    """What ``check_number`` gives for ``value``: a float, an array or the ParameterError."""
+    from semiactive._validation import check_number
+    try:
+        return check_number("Owner", "field", value, rule, kind=kind)
+    except ParameterError as error:
+        return error
+
+
+def _assert_checked_as_its_array(value, rule, kind):
     """A Python float or int takes ``check_number``'s plain-arithmetic path (a batch builds a
     scalar copy of a component per distinct case); it must give what the array path gives for
-    the same value: the same float, or a refusal, with the same message for a float."""
-    from semiactive._validation import check_number
-
-    def outcome(given_value):
-        try:
-            return check_number("Owner", "field", given_value, rule, kind=kind)
-        except ParameterError as error:
-            return error
-    plain, array = outcome(value), outcome(np.asarray(value))
+    the same value: the same float with the same sign, or a refusal, with the same message for
+    a float."""
+    plain, array = _checked(value, rule, kind), _checked(np.asarray(value), rule, kind)
     if isinstance(array, ParameterError):
-        assert isinstance(plain, ParameterError)
+        assert isinstance(plain, ParameterError), (value, rule, kind, plain)
         if isinstance(value, float):
             assert str(plain) == str(array)
     else:
-        assert type(plain) is float and plain == array
+        assert type(plain) is float and plain == array, (value, rule, kind, plain)
+        assert math.copysign(1.0, plain) == math.copysign(1.0, array), (value, rule, kind)
+
+
+@given(value=numbers(), rule=st.sampled_from(RULES),
+       kind=st.sampled_from([None, "mass", "damping", "time_constant", "flow_number"]))
+def test_a_plain_number_is_checked_as_its_array_is(value, rule, kind):
+    _assert_checked_as_its_array(value, rule, kind)
+
+
+def test_a_plain_number_at_a_range_limit_is_checked_as_its_array_is():
+    """Every sensible range's limits, the floats next to them, 0, 1 and the non-finite
+    floats, with both signs, under every rule and every kind (and none)."""
+    from semiactive._validation import SENSIBLE
+    limits = {0.0, 1.0, math.inf, math.nan} | {x for low, high, _, _ in SENSIBLE.values()
+                                                for x in (low, high)}
+    near = {y for x in limits for y in (x, math.nextafter(x, -math.inf),
+                                        math.nextafter(x, math.inf))}
+    for value in sorted(near | {-y for y in near}):
+        for rule in RULES:
+            for kind in [None, *SENSIBLE]:
+                _assert_checked_as_its_array(value, rule, kind)
+
+
+def test_a_number_that_will_not_become_a_float_is_refused_by_name():
+    """An int or float subclass whose conversion fails is refused as the array path refuses
+    it, not with the conversion's own error."""
+    from semiactive._validation import check_number
+
+    class Refusing(int):
+        def __float__(self):
+            raise ValueError("no float")
+    with pytest.raises(ParameterError, match="`field`=3 is not a number"):
+        check_number("Owner", "field", Refusing(3), "positive")

@@ -115,9 +115,9 @@ def _plain_scalar(value, rule, kind):
         return None
     try:
         number = float(value)
-    except OverflowError:
+    except (OverflowError, TypeError, ValueError):  # a subclass may refuse or misbehave
         return None
-    if not (math.isfinite(number) and _RULES[rule][0](number)):
+    if not (math.isfinite(number) and (rule == "finite" or _RULES[rule][0](number))):
         return None
     if kind is not None and _outside_range(abs(number), kind):
         return None

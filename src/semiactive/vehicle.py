@@ -8,7 +8,7 @@ F_zy = c2 (z' - y') + k2 (z - y).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import ClassVar
 
 import numpy as np
@@ -47,10 +47,11 @@ class QuarterCar:
                  "spring_stiffness": ("positive", "stiffness"),
                  "tyre_stiffness": ("positive", "stiffness"),
                  "tyre_damping": ("non_negative", "damping")}
-        for name, (rule, kind) in rules.items():  # every field, in their order
-            value = check_number("QuarterCar", name, getattr(self, name), rule, kind=kind,
-                                 fix="give a physical value")
-            object.__setattr__(self, name, value)
+        for field in fields(self):
+            rule, kind = rules[field.name]
+            value = check_number("QuarterCar", field.name, getattr(self, field.name), rule,
+                                 kind=kind, fix="give a physical value")
+            object.__setattr__(self, field.name, value)
         check_shapes("QuarterCar", self, self.batch_fields)
 
     def natural_frequencies(self) -> tuple[np.ndarray | float, np.ndarray | float]:

@@ -109,9 +109,13 @@ def lane_cases(table_of_case, block, tables=None):
     lanes whose cases share one table; a block that a table's cases do not fill repeats that
     table's last case in lanes that do not write (int64 and bool arrays). ``tables`` (the
     indices of some tables) keeps the cases of those only."""
+    order = np.argsort(table_of_case, kind="stable")  # each table's cases, in their order
+    ordered = table_of_case[order]
+    kept = np.unique(table_of_case) if tables is None else np.asarray(tables)
     lanes, writes = [], []
-    for table in np.unique(table_of_case) if tables is None else tables:
-        cases = np.flatnonzero(table_of_case == table)
+    for start, end in zip(np.searchsorted(ordered, kept, side="left"),
+                          np.searchsorted(ordered, kept, side="right")):
+        cases = order[start:end]
         fill = -cases.size % block
         lanes += [cases, np.full(fill, cases[-1])]
         writes += [np.ones(cases.size, bool), np.zeros(fill, bool)]
