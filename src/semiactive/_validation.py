@@ -19,7 +19,8 @@ from .exceptions import ParameterError, UnknownKeyError
 _RULES = {
     "positive": (lambda a: a > 0, "must be > 0"),
     "non_negative": (lambda a: a >= 0, "must be >= 0"),
-    "finite": (lambda a: np.ones_like(a, dtype=bool), "must be finite"),
+    # true of every number: NaN and infinity are refused before any rule is tested
+    "finite": (lambda a: a == a, "must be finite"),
     "fraction": (lambda a: (a >= 0) & (a <= 1), "must lie in [0, 1]"),
 }
 
@@ -117,7 +118,7 @@ def _plain_scalar(value, rule, kind):
         number = float(value)
     except (OverflowError, TypeError, ValueError):  # a subclass may refuse or misbehave
         return None
-    if not (math.isfinite(number) and (rule == "finite" or _RULES[rule][0](number))):
+    if not (math.isfinite(number) and _RULES[rule][0](number)):
         return None
     if kind is not None and _outside_range(abs(number), kind):
         return None
