@@ -229,11 +229,13 @@ def test_table_interpolation_error_on_the_seed_damper(critical):
     rng = np.random.default_rng(3)
     velocity, opening = rng.uniform(-5.0, 5.0, 20000), rng.uniform(0, 1, 20000) ** 2
     exact = h.hydraulic_damper_force(velocity, AREA, valve, bypass, opening, **fluid)
-    error = np.abs(_table_forces(table, 5.0, velocity, opening) / exact - 1)
+    cells = h.table_cells(table)
+    assert cells.shape == (400, 4 * 80)
+    error = np.abs(_table_forces(cells, 5.0, velocity, opening) / exact - 1)
     assert error.max() < 0.006  # measured 0.51 % (1e3, near v = 0) and 0.11 % (1e6)
     assert np.quantile(error, 0.99) < 0.0015
     speeds, openings = h.damping_table_grid(5.0)
-    on_grid = _table_forces(table, 5.0, np.repeat(speeds, 81), np.tile(openings, 401))
+    on_grid = _table_forces(cells, 5.0, np.repeat(speeds, 81), np.tile(openings, 401))
     exact = h.hydraulic_damper_force(np.repeat(speeds, 81), AREA, valve, bypass,
                                      np.tile(openings, 401), **fluid)
     np.testing.assert_allclose(on_grid, exact, rtol=1e-12, atol=1e-300)
@@ -241,13 +243,39 @@ def test_table_interpolation_error_on_the_seed_damper(critical):
 
 def test_table_out_of_range_holds_the_coefficient():
     valve, bypass, fluid = seed_damper(1000.0)
-    table = h.damping_table(2.0, AREA, valve, bypass, **fluid, speed_points=11,
-                            opening_points=5)
+    table = h.table_cells(h.damping_table(2.0, AREA, valve, bypass, **fluid, speed_points=11,
+                                          opening_points=5))
     edge = h.table_force(table, 2.0, 2.0, 0.3)
     assert h.table_force(table, 2.0, 3.0, 0.3) == pytest.approx(1.5 * edge, rel=1e-14)
     assert h.table_force(table, 2.0, -3.0, 0.3) == pytest.approx(-1.5 * edge, rel=1e-14)
     assert h.table_force(table, 2.0, 1.0, 1.7) == h.table_force(table, 2.0, 1.0, 1.0)
     assert h.table_force(table, 2.0, 1.0, -0.2) == h.table_force(table, 2.0, 1.0, 0.0)
+
+
+def test_table_cells_interpolate_as_the_corners_do():
+    """The cells' three multiply-adds give the bilinear interpolant of the table's four corners
+    (written out here from the corners), to rounding, inside the grid and at its edges."""
+    rng = np.random.default_rng(11)
+    table = rng.uniform(1e2, 1e4, (7, 5))
+    cells = h.table_cells(table)
+    assert cells.shape == (6, 16)
+    max_speed = 3.0
+    speeds, openings = h.damping_table_grid(max_speed, 7, 5)
+    grid_v, grid_k = np.meshgrid(np.concatenate([speeds, -speeds]), openings)
+    velocity = np.concatenate([rng.uniform(-3.0, 3.0, 500), grid_v.ravel()])
+    opening = np.concatenate([rng.uniform(0.0, 1.0, 500), grid_k.ravel()])
+    u = np.abs(velocity) / max_speed * 6
+    w = np.sqrt(opening) * 4
+    i, j = np.minimum(u.astype(int), 5), np.minimum(w.astype(int), 3)
+    s, t = u - i, w - j
+    corners = ((1 - s) * ((1 - t) * table[i, j] + t * table[i, j + 1])
+               + s * ((1 - t) * table[i + 1, j] + t * table[i + 1, j + 1]))
+    looked_up = np.array([h.table_coefficient(cells, max_speed, v, k)
+                          for v, k in zip(velocity, opening)])
+    np.testing.assert_allclose(looked_up, corners, rtol=1e-14)
+    for shape in ((5,), (1, 5), (5, 1), (2, 2, 2)):
+        with pytest.raises(ParameterError, match="table_cells: `table` has shape"):
+            h.table_cells(np.ones(shape))
 
 
 def _series_forces(velocity, opening, critical, leakage=0.0):

@@ -568,7 +568,8 @@ class Hydraulic(Damper):
                         dtype=float)
 
     def lookup_table(self):
-        return self.table()
+        """The ``hydraulics.table_cells`` of ``table()``: what the compiled force reads."""
+        return hydraulics.table_cells(self.table())
 
     def near_laminar(self) -> bool:
         """Whether the near-laminar series gives this damper's force within

@@ -33,7 +33,8 @@ Each ``*_kernel`` is a ``numba.njit(cache=True)`` function of scalar floats for 
 it does not validate (validate once at construction). The public vectorised function of the same
 name validates, then runs that kernel elementwise through a numba ufunc (numpy broadcasting).
 In a loop, ``hydraulic_damper_force_kernel`` solves exactly (safeguarded Newton, ~0.1-0.2 us);
-``table_force`` on a ``damping_table`` is a bilinear lookup, within 0.6 % on the seed damper. It
+``table_force`` on the ``table_cells`` of a ``damping_table`` is a bilinear lookup, within 0.6 % on
+the seed damper. It
 never raises: out of the table it holds c_eq (force linear in v); the caller flags the range.
 Where both valves stay close to laminar over the whole speed range (a large critical flow
 number, as the seed's 1e6), ``near_laminar_coefficient_kernel`` gives c_eq in closed form, the
@@ -202,13 +203,44 @@ def effective_bulk_modulus_kernel(pressure, liquid_bulk_modulus, air_fraction,
     return liquid_bulk_modulus * numerator / denominator
 
 
-@numba.njit(cache=True, fastmath=False)
-def table_coefficient(table, max_speed, speed, opening):
-    """Equivalent damping coefficient c_eq(|v|, k) [N s/m] from a ``damping_table``,
-    interpolated bilinearly in (|v|, sqrt k) on the table's grid (index found in O(1), no
-    transcendental function on the speed path: it runs in every Runge-Kutta stage).
+CELL_WIDTH = 4
+"""Numbers per cell of ``table_cells``: a corner's c_eq and the cell's three differences [-]."""
 
-    table : 2-D float array - ``damping_table(max_speed, ...)`` [N s/m]
+
+def table_cells(table):
+    """The bilinear interpolation cells [N s/m] of a ``damping_table``, the form the compiled
+    lookups read (``table_coefficient``, ``Hydraulic.lookup_table``).
+
+    table : 2-D float array (speeds, openings) - c_eq on ``damping_table_grid`` [N s/m]
+    Returns a float array of shape (speeds - 1, CELL_WIDTH * (openings - 1)): cell (i, j), in
+    columns CELL_WIDTH j to CELL_WIDTH j + 3 of row i, holds the corner c = c[i, j], the step
+    to the next opening d_k = c[i, j+1] - c[i, j], the step to the next speed
+    d_v = c[i+1, j] - c[i, j] and the cross term d_vk = c[i+1, j+1] - c[i+1, j] - d_k, so that
+    the bilinear interpolant at the cell's fractions (s, t) in speed and sqrt(opening) is
+    c + t d_k + s (d_v + t d_vk): three multiply-adds on four neighbouring numbers, where the
+    corners' form took four loads from two rows and ten operations (1.18x the hydraulic table
+    kernel's speed; docs/engine.md, "Speed").
+    """
+    t = np.asarray(table, dtype=float)
+    if t.ndim != 2 or min(t.shape) < 2:
+        raise ParameterError(f"table_cells: `table` has shape {t.shape}: give a damping_table, "
+                             "a 2-D array with at least 2 speeds and 2 openings")
+    corner = t[:-1, :-1]
+    d_k = t[:-1, 1:] - corner
+    d_v = t[1:, :-1] - corner
+    d_vk = (t[1:, 1:] - t[1:, :-1]) - d_k
+    cells = np.stack([corner, d_k, d_v, d_vk], axis=-1)
+    return np.ascontiguousarray(cells.reshape(corner.shape[0], CELL_WIDTH * corner.shape[1]))
+
+
+@numba.njit(cache=True, fastmath=False)
+def table_coefficient(cells, max_speed, speed, opening):
+    """Equivalent damping coefficient c_eq(|v|, k) [N s/m] from the ``table_cells`` of a
+    ``damping_table``, interpolated bilinearly in (|v|, sqrt k) on the table's grid (index
+    found in O(1), no transcendental function on the speed path: it runs in every
+    Runge-Kutta stage).
+
+    cells : 2-D float array - ``table_cells(damping_table(max_speed, ...))`` [N s/m]
     max_speed : float - the table's last speed [m/s]
     speed : float - damper velocity (its sign is ignored) [m/s]
     opening : float - bypass opening [-]
@@ -218,53 +250,54 @@ def table_coefficient(table, max_speed, speed, opening):
     caller detects |velocity| > max_speed and reports it.
 
     ``fastmath=False`` is explicit so that the lookup never inherits its caller's
-    ``fastmath={"contract"}`` (numba passes a caller's flags to a callee that sets none): with
-    contraction, which of the interpolation's two products LLVM fuses into an FMA depends on
-    how the copy of the kernel it sits in was optimised, and a freshly compiled kernel and the
-    same kernel loaded from the cache differed in the last bits.
+    ``fastmath={"contract"}`` (numba passes a caller's flags to a callee that sets none), and
+    its products fuse only where it says so (``_fused_multiply_add``): with contraction left to
+    LLVM, which products it fuses depends on how the copy of the kernel it sits in was
+    optimised, and a freshly compiled kernel and the same kernel loaded from the cache differed
+    in the last bits.
     """
-    return scaled_table_coefficient(table, (table.shape[0] - 1) / max_speed, speed, opening)
+    return scaled_table_coefficient(cells, cells.shape[0] / max_speed, speed, opening)
 
 
 @numba.njit(cache=True, fastmath=False)
-def scaled_table_coefficient(table, speed_scale, speed, opening):
-    """``table_coefficient`` with the speed scale (rows - 1) / max_speed [s/m] given, as the
+def scaled_table_coefficient(cells, speed_scale, speed, opening):
+    """``table_coefficient`` with the speed scale (speeds - 1) / max_speed [s/m] given, as the
     engine gives it from the damper's vector: no division per lookup (one per lane and
     Runge-Kutta stage cost as much as the rest of the lookup's arithmetic)."""
-    column, weight = table_opening_terms(table, opening)
-    return table_coefficient_of_terms(table, speed_scale, speed, column, weight)
+    column, weight = table_opening_terms(cells, opening)
+    return table_coefficient_of_terms(cells, speed_scale, speed, column, weight)
 
 
 @numba.njit(inline="always")
-def table_opening_terms(table, opening):
-    """(j, t): the column j [-] of a ``damping_table`` at or below the ``opening``'s place on
-    its sqrt k axis, a whole number as a float, and the weight t in [0, 1] of the column after
-    it [-]; the opening [-] clamped to [0, 1]. The part of the lookup that depends on the
-    opening alone (its square root): a kernel computes it once per opening state of a step, in
-    vector code (inlined, with its caller's fast-math flags)."""
-    columns = table.shape[1]
+def table_opening_terms(cells, opening):
+    """(column, t): the first column [-] of the ``table_cells`` cell at or below the
+    ``opening``'s place on the sqrt k axis, a whole number as a float, and the weight t in
+    [0, 1] of the next opening [-]; the opening [-] clamped to [0, 1]. The part of the lookup
+    that depends on the opening alone (its square root): a kernel computes it once per opening
+    state of a step, in vector code (inlined, with its caller's fast-math flags)."""
+    openings = cells.shape[1] // CELL_WIDTH + 1
     # the product rounded on its own, as a multiply-add of +0 (which LLVM keeps without the
     # no-signed-zeros flag): a caller's ``contract`` cannot fuse it into ``u - j``, so every
     # compilation gives the weight of the lookup's own arithmetic
-    u = _fused_multiply_add(math.sqrt(min(max(opening, 0.0), 1.0)), columns - 1.0, 0.0)
-    j = min(int(u), columns - 2)
-    return float(j), u - j
+    u = _fused_multiply_add(math.sqrt(min(max(opening, 0.0), 1.0)), openings - 1.0, 0.0)
+    j = min(int(u), openings - 2)
+    return float(CELL_WIDTH * j), u - j
 
 
 @numba.njit(cache=True, fastmath=False)
-def table_coefficient_of_terms(table, speed_scale, speed, column, weight):
-    """c_eq [N s/m] from a ``damping_table``, bilinear in (|v|, sqrt k), at the ``speed`` [m/s]
-    (clamped to the table, scaled by ``speed_scale`` = (rows - 1) / max_speed [s/m]) and the
+def table_coefficient_of_terms(cells, speed_scale, speed, column, weight):
+    """c_eq [N s/m] from ``table_cells``, bilinear in (|v|, sqrt k), at the ``speed`` [m/s]
+    (clamped to the table, scaled by ``speed_scale`` = (speeds - 1) / max_speed [s/m]) and the
     opening's ``table_opening_terms`` (``column``, ``weight``) [-]."""
-    rows = table.shape[0]
-    s = min(abs(speed) * speed_scale, rows - 1.0)
-    i = min(int(s), rows - 2)
+    rows = cells.shape[0]
+    s = min(abs(speed) * speed_scale, float(rows))
+    i = min(int(s), rows - 1)
     s -= i
-    t = weight
     # unsigned indices (never negative here): no wrap-around code for negative ones
-    i0, j0, one = np.uintp(i), np.uintp(column), np.uintp(1)
-    return ((1.0 - s) * ((1.0 - t) * table[i0, j0] + t * table[i0, j0 + one])
-            + s * ((1.0 - t) * table[i0 + one, j0] + t * table[i0 + one, j0 + one]))
+    i0, j0 = np.uintp(i), np.uintp(column)
+    fma = _fused_multiply_add
+    return fma(s, fma(weight, cells[i0, j0 + np.uintp(3)], cells[i0, j0 + np.uintp(2)]),
+               fma(weight, cells[i0, j0 + np.uintp(1)], cells[i0, j0]))
 
 
 NEAR_LAMINAR_TOLERANCE = 1e-4
@@ -436,10 +469,11 @@ def near_laminar_error(max_speed, active_area, damping_valve_diameter, bypass_di
 
 
 @numba.njit(cache=True)
-def table_force(table, max_speed, velocity, opening):
-    """Damper force [N] resisting the motion, F = v c_eq(|v|, k), from a ``damping_table``
-    (see ``table_coefficient`` for the arguments and the out-of-range rule)."""
-    return velocity * table_coefficient(table, max_speed, velocity, opening)
+def table_force(cells, max_speed, velocity, opening):
+    """Damper force [N] resisting the motion, F = v c_eq(|v|, k), from the ``table_cells`` of a
+    ``damping_table`` (see ``table_coefficient`` for the arguments and the out-of-range
+    rule)."""
+    return velocity * table_coefficient(cells, max_speed, velocity, opening)
 
 
 # ---------------------------------------------------------------- elementwise ufuncs
@@ -750,7 +784,8 @@ def damping_table(max_speed, active_area, damping_valve_diameter, bypass_diamete
                   max_flow_coefficient=MAX_FLOW_COEFFICIENT,
                   critical_flow_number=CRITICAL_FLOW_NUMBER, leakage_fraction=0.0,
                   speed_points=TABLE_SPEED_POINTS, opening_points=81):
-    """Exact c_eq [N s/m] on ``damping_table_grid``, for ``table_coefficient`` in loops.
+    """Exact c_eq [N s/m] on ``damping_table_grid``, for ``table_coefficient`` in loops (through
+    its ``table_cells``).
 
     c_eq is even in v and flat at v = 0, and smooth in sqrt(k). On the seed damper (max_speed
     5 m/s, 401 x 81 points) the interpolated force is within 0.6 % of the exact one everywhere
