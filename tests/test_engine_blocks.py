@@ -103,7 +103,11 @@ class _SeriesWithoutTerms(sa.dampers.NearLaminarHydraulic):
 
 
 def test_the_kept_opening_terms_give_the_bits_of_the_force_law_at_every_stage():
-    fields = dict(critical_flow_number=1e6, time_constant=np.linspace(0.002, 0.01, N))
+    # blocks of 16: the first all ideal valves (the sample's terms from its actuator state),
+    # the second mixed, the third all lagged (the last step's end terms kept)
+    lagged = np.arange(N) >= 21
+    fields = dict(critical_flow_number=1e6,
+                  time_constant=np.where(lagged, np.linspace(0.002, 0.01, N), 0.0))
     for summary in (None, ["body_acceleration_rms"]):
         kept = _plan(sa.dampers.Hydraulic(**fields), sa.control.SignSwitching(), SHARED_ROAD,
                      summary)

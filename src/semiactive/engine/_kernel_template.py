@@ -373,23 +373,35 @@ def _keep_terms(WS, row, l, terms):
 
 
 @numba.njit(inline="always")
-def _rk4_lane(WS, l, table, first, unlimited, law_in_loop, delayed, f0, f1, f2, f3, dt):
+def _rk4_lane(WS, l, table, first, unlimited, law_in_loop, delayed, kept_terms, f0, f1, f2,
+              f3, dt):
     """One Runge-Kutta step of lane ``l`` in registers, for a force law that vectorises: the
     law and the actuator at the sample, the damper's actuator terms (``damper_terms``) at the
     sample, mid-step and the end, the four stages, the streamed metrics and the new state.
-    A damper with terms of its own (``DAMPER_HAS_TERMS``) takes the sample's from the workspace:
-    the last step's end terms, which are the sample's where the actuator lags (its state at the
-    sample is the state the last step ended with, the same bits), else those the step computed
-    before this loop; the first stage's force then does not wait for the law, which the stages
-    after it do (the seed's hydraulic damper: 1.17x faster with the RMS only, 1.26x with the
-    default summary). Without (the actuator state is the one term) the terms are the states
-    themselves, and a second lane loop for the sample's would cost more compilation than the
-    lag's saved wait (1.07x on a lagged two-state damper, about 2 s more per kernel)."""
+    A damper with terms of its own (``DAMPER_HAS_TERMS``) takes the sample's from the workspace
+    where every lane's actuator lags and this is not the first step (``kept_terms``): the last
+    step's end terms, which are the sample's (its state at the sample is the state the last
+    step ended with, the same bits); the first stage's force then does not wait for the law,
+    which the stages after it do (the seed's hydraulic damper: 1.17x faster with the RMS only,
+    1.26x with the default summary). Elsewhere (an ideal valve, the first step) it computes
+    them from the sample's actuator state. The test is the same for every lane, and each branch
+    holds the whole terms code, so the compiler makes two lane loops and neither waits for the
+    other's inputs (with only the sample's terms in the branch it became a select, and the
+    lagged kernel waited for the law again: about 0.9x). An ideal valve's terms were once
+    computed in a lane loop of their own before this one, which evaluated the law a second
+    time: 2.2x slower than now, the same bits. Without terms of its own (the actuator state is
+    the one term) the terms are the states themselves, and a second lane loop for the sample's
+    would cost more compilation than the lag's saved wait (1.07x on a lagged two-state damper,
+    about 2 s more per kernel)."""
     target, actuator = _actuate(WS, l, table, first, unlimited, law_in_loop, delayed)
     middle, end = _lagged(target, actuator, WS[R_DECAY_HALF, l])
     q = _damper_vector(WS, l)
-    terms = _terms_at(WS, R_END_TERMS, l) if DAMPER_HAS_TERMS else damper_terms(actuator, q, table)
-    terms_middle, terms_end = damper_terms(middle, q, table), damper_terms(end, q, table)
+    if DAMPER_HAS_TERMS and kept_terms:
+        terms = _terms_at(WS, R_END_TERMS, l)
+        terms_middle, terms_end = damper_terms(middle, q, table), damper_terms(end, q, table)
+    else:
+        terms = damper_terms(actuator, q, table)
+        terms_middle, terms_end = damper_terms(middle, q, table), damper_terms(end, q, table)
     if DAMPER_HAS_TERMS:
         _keep_terms(WS, R_END_TERMS, l, terms_end)
     x, vx, y, vy = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l]
@@ -557,15 +569,10 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                 WS[R_VY, l] = _exact_row(WS, 3, l, firm, x, vx, y, vy, z, vz, z1, v1)
                 WS[R_ACTUATOR, l] = actuator
         elif FORCE_VECTORISES:  # the whole Runge-Kutta step in one lane loop, in registers
-            if DAMPER_HAS_TERMS and (first or not lagged):  # the sample's actuator terms,
-                for l in range(BLOCK):  # where a lane's actuator is not where the last step ended
-                    actuator = _actuation(WS, l, table, first, unlimited, law_in_loop,
-                                          delayed)[2]
-                    _keep_terms(WS, R_END_TERMS, l, damper_terms(actuator, _damper_vector(WS, l),
-                                                             table))
+            kept_terms = lagged and not first
             for l in range(BLOCK):
-                _rk4_lane(WS, l, table, first, unlimited, law_in_loop, delayed, f0, f1, f2, f3,
-                          dt)
+                _rk4_lane(WS, l, table, first, unlimited, law_in_loop, delayed, kept_terms, f0,
+                          f1, f2, f3, dt)
         else:  # the force in lane loops of its own (``_stage_forces``), the stages in WS
             for l in range(BLOCK):  # the actuator at the sample, at mid-step and at the end,
                 target, actuator = _actuate(WS, l, table, first, unlimited, law_in_loop,
