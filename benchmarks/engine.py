@@ -113,10 +113,11 @@ def bench_roads_and_dampers():
         "name": "2,000 chirp cases x 10 s at 1 ms, kernel calls alone (paired; 1 = as fast)",
         "per-case roads rate / shared road rate": paired(shared, own, pairs=5)[0],
     }
-    # the seed's damper (critical flow number 1e6) runs on the near-laminar series; Amesim's
-    # default (1000) on the table
-    for label, number in (("", 1e6), (" (critical flow number 1000: the table)", 1e3)):
-        hydraulic = sa.dampers.Hydraulic(critical_flow_number=number)
+    # the seed's damper (critical flow number 1e6) runs on the near-laminar series, with its
+    # 5 ms valve and with an ideal one; Amesim's default (1000) on the table
+    for label, number, lag in (("", 1e6, 0.005), (" (ideal valve)", 1e6, 0.0),
+                               (" (critical flow number 1000: the table)", 1e3, 0.005)):
+        hydraulic = sa.dampers.Hydraulic(critical_flow_number=number, time_constant=lag)
         rms, _ = _kernel(car, hydraulic, law, sa.roads.Chirp(), ["body_acceleration_rms"])
         default, _ = _kernel(car, hydraulic, law, sa.roads.Chirp(), None)
         out[f"Hydraulic{label} rate / TwoState rate, RMS only"] = paired(shared, rms,
