@@ -626,10 +626,20 @@ def travel_beyond_share(deflection, stroke_limit):
     return np.mean(np.abs(x) > limit, axis=-1)
 
 
+@njit(inline="always")
+def jerk_sample(acceleration, previous, sample_rate):
+    """One sample of ``jerk`` [m/s^3]: the backward difference (a_k - a_(k-1)) f_s of the
+    ``acceleration`` a_k [m/s^2] from the ``previous`` sample a_(k-1) [m/s^2] at the
+    ``sample_rate`` f_s [Hz] (floats or arrays). The one definition of the jerk: ``jerk``
+    runs it on whole records, each compiled kernel on every sample as it streams it (0 at the
+    first sample, which has no previous one)."""
+    return (acceleration - previous) * sample_rate
+
+
 def jerk(acceleration, sample_rate: float) -> np.ndarray:
     """Time derivative of an acceleration as the engine streams it (``body_jerk``): the
-    backward difference (a_k - a_(k-1)) f_s between samples, 0 at the first sample; same
-    length. One definition, used by every solver.
+    backward difference (a_k - a_(k-1)) f_s between samples (``jerk_sample``), 0 at the first
+    sample; same length. Used by every solver.
 
     acceleration : array_like, 1-D or 2-D (case, time), at least 2 samples - acceleration [m/s^2]
     sample_rate : float - sample rate [Hz]
@@ -640,4 +650,5 @@ def jerk(acceleration, sample_rate: float) -> np.ndarray:
     if x.shape[-1] < 2:
         raise ParameterError(f"jerk: `acceleration` has {x.shape[-1]} samples along time: give "
                              "at least 2")
-    return np.diff(x, axis=-1, prepend=x[..., :1]) * rate
+    previous = np.concatenate([x[..., :1], x[..., :-1]], axis=-1)  # the first: itself
+    return jerk_sample.py_func(x, previous, rate)

@@ -54,6 +54,7 @@ from semiactive.control.base import on_off_demand, rate_limited
 from semiactive.control.sensing import N_ESTIMATOR, exact_measure, is_exact, measure
 from semiactive.engine.kernel import (EXACT, FLAG_OUT_OF_RANGE, accelerations, biquad, hermite,
                                      running_max)
+from semiactive.metrics import jerk_sample
 
 # <header>
 from semiactive.control.seed import SignSwitching as _Law  # noqa: E402
@@ -217,7 +218,7 @@ def _record(WS, l, table, histories, keep, i, k, first, delayed, dt):
     actuator = _actuator_now(WS, l, target, first)
     fd = damper_force(vx - vy, actuator, q, table)
     ax, ay = accelerations(x, vx, y, vy, z, vz, fd, WS[R_INV_M1, l], WS[R_INV_M2, l], k1, k2, c2)
-    jerk = 0.0 if first else (ax - WS[R_PREVIOUS_KEPT, l]) * (1.0 / dt)
+    jerk = 0.0 if first else jerk_sample(ax, WS[R_PREVIOUS_KEPT, l], 1.0 / dt)
     WS[R_PREVIOUS_KEPT, l] = ax
     opening = actuator if ACTUATOR_IS_OPENING else 0.0
     c = damper_coefficient(vx - vy, actuator, q, table)
@@ -286,7 +287,7 @@ def _sample(WS, l, table, fd, actuator, first, delayed, f0, f1, f2, f3, dt):
         WS[R_OUT, l] += 1.0 if damper_out_of_range(v, q) else 0.0
     ax, ay = accelerations(x, vx, y, vy, z, vz, fd, inv_m1, inv_m2, k1, k2, c2)
     if TRACK_JERK:
-        jerk = 0.0 if first else (ax - WS[R_PREVIOUS, l]) * (1.0 / dt)
+        jerk = 0.0 if first else jerk_sample(ax, WS[R_PREVIOUS, l], 1.0 / dt)
         WS[R_PREVIOUS, l] = ax
     if WEIGHTED:
         weighted, WS[R_WEIGHTING + 0, l], WS[R_WEIGHTING + 1, l] = biquad(f0, ax, WS[R_WEIGHTING + 0, l], WS[R_WEIGHTING + 1, l])

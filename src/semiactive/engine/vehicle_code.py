@@ -162,7 +162,8 @@ def record(n_body, n_corners, signal_lines):
         r = _corner_rows(c)
         lines.append(f"ax{c} = {_point_acceleration(n_body, c, 1)}")
         lines += _bind(c, 1)
-        lines += [f"jerk = 0.0 if first else (ax - WS[{r} + C_PREVIOUS_KEPT, l]) * (1.0 / dt)",
+        lines += ["jerk = 0.0 if first else jerk_sample(ax, "
+                  f"WS[{r} + C_PREVIOUS_KEPT, l], 1.0 / dt)",
                   f"WS[{r} + C_PREVIOUS_KEPT, l] = ax",
                   "opening = actuator if ACTUATOR_IS_OPENING else 0.0",
                   "c = damper_coefficient(v, actuator, q, table)",
@@ -206,7 +207,8 @@ def step(n_body, n_corners, accumulate_lines):
                         f"q{c}) else 0.0"]
         lines += _bind(c, 1)
         lines += ["if TRACK_JERK:",
-                  IND + f"jerk = 0.0 if first else (ax - WS[{r} + C_PREVIOUS, l]) * (1.0 / dt)",
+                  IND + "jerk = 0.0 if first else jerk_sample(ax, "
+                        f"WS[{r} + C_PREVIOUS, l], 1.0 / dt)",
                   IND + f"WS[{r} + C_PREVIOUS, l] = ax",
                   "if WEIGHTED:",
                   *[IND + line for line in _weigh("weighted", f"{r} + C_WEIGHTING", COMFORT,
