@@ -1,6 +1,9 @@
 """The batch kernel as it was before the control-law contract (semiactive 0.1.0, commit
 1d3d4db), kept verbatim in its loop as the baseline of `make bench`: the seed's law was an
-integer kind and the damper a branch. Not part of the package; only the benchmark runs it."""
+integer kind and the damper a branch. Not part of the package; only the benchmark runs it, and
+only with its coefficient damper: its table damper's lookup is the package's
+``table_coefficient``, which reads ``hydraulics.table_cells`` since the eleventh session, not
+the raw table it was written for."""
 
 from __future__ import annotations
 

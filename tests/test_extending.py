@@ -1,9 +1,11 @@
 """The worked examples of docs/engine.md, 'Extending', run as written: a new law and a new
 damper in user code, each one class, run by the engine and the reference solver."""
 
+import math
 import pathlib
 import re
 
+import numba
 import numpy as np
 import pytest
 
@@ -55,3 +57,39 @@ def test_a_new_damper_is_one_class():
     assert force.min() < 0.0 < force.max()
     # harder in rebound: the force resisting extension is larger on average
     assert abs(force[force < 0].mean()) > abs(force[force > 0].mean())
+
+
+class _BranchingOnItsVector(sa.dampers.TwoState):
+    target_law = staticmethod(numba.njit(lambda demand, q: q[1] if q[0] > 100.0 else q[0]))
+
+
+class _WithAMathFunction(sa.dampers.TwoState):
+    target_law = staticmethod(numba.njit(lambda demand, q: math.sqrt(q[0]) * (1.0 + demand)))
+
+
+class _DividingByItsVector(sa.dampers.TwoState):
+    target_law = staticmethod(numba.njit(lambda demand, q: q[1] / q[0] + demand))
+
+
+def test_the_levels_of_many_vectors_are_each_vectors_levels():
+    """``level_coefficients_of_rows`` runs a target law on the vectors' columns at once: the
+    same floats as one vector at a time, for every damper of the package and for laws whose
+    arithmetic takes no arrays (they run row by row); a row whose arithmetic fails on the
+    columns (a division by zero) gets what it gets alone."""
+    rows = np.random.default_rng(5).uniform(10.0, 3000.0, (50, 2))
+    hydraulic = np.stack([sa.dampers.Hydraulic(max_speed=v).vector()
+                          for v in np.linspace(3.0, 6.0, 5)])
+    for damper, vectors in ((sa.dampers.Linear, rows), (sa.dampers.TwoState, rows),
+                            (sa.dampers.Continuous, rows), (sa.dampers.Active, rows),
+                            (sa.dampers.Hydraulic, hydraulic), (_BranchingOnItsVector, rows),
+                            (_WithAMathFunction, rows), (_DividingByItsVector, rows)):
+        expected = np.array([damper.level_coefficients(row) for row in vectors])
+        got = damper.level_coefficients_of_rows(vectors)
+        assert got.shape == (len(vectors), 2)
+        np.testing.assert_array_equal(got, expected)
+    with_a_zero = np.r_[rows, [[0.0, 1.0]]]  # alone, numpy's division gives inf
+    with np.errstate(divide="ignore"):
+        expected = np.array([_DividingByItsVector.level_coefficients(row) for row in with_a_zero])
+        np.testing.assert_array_equal(_DividingByItsVector.level_coefficients_of_rows(with_a_zero),
+                                      expected)
+    assert np.isinf(expected[-1]).all()

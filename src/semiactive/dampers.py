@@ -152,6 +152,25 @@ class Damper:
         target = cls.target_law.py_func
         return float(target(0.0, q)), float(target(1.0, q))
 
+    @classmethod
+    def level_coefficients_of_rows(cls, rows) -> np.ndarray:
+        """(n, 2) ``level_coefficients`` of the damper vectors ``rows`` (n, n_q), in their
+        units: the target law run as Python on the rows' columns at once, where numpy does each
+        row's arithmetic in the same floats (10,000 rows in under 1 ms instead of about 7 ms),
+        or row by row for a law whose arithmetic takes no arrays (a branch on its vector, a
+        ``math`` function) or fails on the columns (a division by zero, which then gives each
+        row what it gives alone)."""
+        rows = np.asarray(rows, dtype=float)
+        target = cls.target_law.py_func
+        columns = tuple(rows.T)  # a kernel's damper vector is a tuple too
+        try:
+            with np.errstate(all="raise"):
+                return np.stack([np.broadcast_to(np.asarray(target(demand, columns), float),
+                                                 rows.shape[:1]) for demand in (0.0, 1.0)],
+                                axis=1)
+        except (TypeError, ValueError, FloatingPointError):
+            return np.array([cls.level_coefficients(row) for row in rows], dtype=float)
+
     @property
     def exact_levels(self) -> bool:
         """True when the exact integrator applies: a force -a v with the actuator at one of

@@ -33,9 +33,9 @@ Each ``*_kernel`` is a ``numba.njit(cache=True)`` function of scalar floats for 
 it does not validate (validate once at construction). The public vectorised function of the same
 name validates, then runs that kernel elementwise through a numba ufunc (numpy broadcasting).
 In a loop, ``hydraulic_damper_force_kernel`` solves exactly (safeguarded Newton, ~0.1-0.2 us);
-``table_force`` on the ``table_cells`` of a ``damping_table`` is a bilinear lookup, within 0.6 % on
-the seed damper. It
-never raises: out of the table it holds c_eq (force linear in v); the caller flags the range.
+``table_force`` on the ``table_cells`` of a ``damping_table`` is a bilinear lookup, within 0.6 %
+on the seed damper. It never raises: out of the table it holds c_eq (force linear in v); the
+caller flags the range.
 Where both valves stay close to laminar over the whole speed range (a large critical flow
 number, as the seed's 1e6), ``near_laminar_coefficient_kernel`` gives c_eq in closed form, the
 tanh law's series about the laminar limit: within 2e-8 of the exact solve on the seed's damper,
@@ -218,8 +218,10 @@ def table_cells(table):
     d_v = c[i+1, j] - c[i, j] and the cross term d_vk = c[i+1, j+1] - c[i+1, j] - d_k, so that
     the bilinear interpolant at the cell's fractions (s, t) in speed and sqrt(opening) is
     c + t d_k + s (d_v + t d_vk): three multiply-adds on four neighbouring numbers, where the
-    corners' form took four loads from two rows and ten operations (1.18x the hydraulic table
-    kernel's speed; docs/engine.md, "Speed").
+    corners' form took four loads from two rows and eleven operations (1.18x the hydraulic
+    table kernel's speed; docs/engine.md, "Speed"). Four numbers per cell where the table has
+    one per point: 1000 KiB for the default 401 x 81 grid against its 254 KiB, held once per
+    distinct damper of a batch.
     """
     t = np.asarray(table, dtype=float)
     if t.ndim != 2 or min(t.shape) < 2:

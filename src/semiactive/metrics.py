@@ -626,14 +626,17 @@ def travel_beyond_share(deflection, stroke_limit):
     return np.mean(np.abs(x) > limit, axis=-1)
 
 
-@njit(inline="always")
 def jerk_sample(acceleration, previous, sample_rate):
     """One sample of ``jerk`` [m/s^3]: the backward difference (a_k - a_(k-1)) f_s of the
     ``acceleration`` a_k [m/s^2] from the ``previous`` sample a_(k-1) [m/s^2] at the
     ``sample_rate`` f_s [Hz] (floats or arrays). The one definition of the jerk: ``jerk``
-    runs it on whole records, each compiled kernel on every sample as it streams it (0 at the
-    first sample, which has no previous one)."""
+    runs it on whole records, each compiled kernel (``jerk_sample_kernel``) on every sample as
+    it streams it (0 at the first sample, which has no previous one)."""
     return (acceleration - previous) * sample_rate
+
+
+jerk_sample_kernel = njit(inline="always")(jerk_sample)
+"""``jerk_sample`` compiled, inlined into the kernels."""
 
 
 def jerk(acceleration, sample_rate: float) -> np.ndarray:
@@ -651,4 +654,4 @@ def jerk(acceleration, sample_rate: float) -> np.ndarray:
         raise ParameterError(f"jerk: `acceleration` has {x.shape[-1]} samples along time: give "
                              "at least 2")
     previous = np.concatenate([x[..., :1], x[..., :-1]], axis=-1)  # the first: itself
-    return jerk_sample.py_func(x, previous, rate)
+    return jerk_sample(x, previous, rate)

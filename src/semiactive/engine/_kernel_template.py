@@ -54,7 +54,7 @@ from semiactive.control.base import on_off_demand, rate_limited
 from semiactive.control.sensing import N_ESTIMATOR, exact_measure, is_exact, measure
 from semiactive.engine.kernel import (EXACT, FLAG_OUT_OF_RANGE, accelerations, biquad, hermite,
                                      running_max)
-from semiactive.metrics import jerk_sample
+from semiactive.metrics import jerk_sample_kernel as jerk_sample
 
 # <header>
 from semiactive.control.seed import SignSwitching as _Law  # noqa: E402
@@ -250,8 +250,8 @@ def _exact_row(WS, r, l, firm, x, vx, y, vy, z, vz, z1, v1):
 
 
 @numba.njit(inline="always")
-def _actuation(WS, l, table, first, unlimited, law_in_loop, delayed):
-    """(held, target, actuator) of lane ``l`` at this sample, nothing written: the law,
+def _actuate(WS, l, table, first, unlimited, law_in_loop, delayed):
+    """(target, actuator) of lane ``l`` at this sample, the held demand written: the law,
     computed in every lane and kept where this step is a control sample (``law_in_loop``), the
     demand acting now (the delayed one with a delay line), the damper's target of it and its
     actuator state."""
@@ -261,14 +261,7 @@ def _actuation(WS, l, table, first, unlimited, law_in_loop, delayed):
     # ``held`` as a value, not ``_demand``'s second load: a select of two loads becomes one
     # load from a selected address, which keeps this lane loop scalar (2.5x slower)
     target = damper_target(WS[R_DEMAND, l] if delayed else held, q)
-    return held, target, _actuator_now(WS, l, target, first)
-
-
-@numba.njit(inline="always")
-def _actuate(WS, l, table, first, unlimited, law_in_loop, delayed):
-    """(target, actuator) of lane ``l`` at this sample (``_actuation``), the held demand
-    written."""
-    held, target, actuator = _actuation(WS, l, table, first, unlimited, law_in_loop, delayed)
+    actuator = _actuator_now(WS, l, target, first)
     WS[R_HELD, l] = held
     return target, actuator
 
@@ -397,7 +390,7 @@ def _rk4_lane(WS, l, table, first, unlimited, law_in_loop, delayed, kept_terms, 
     target, actuator = _actuate(WS, l, table, first, unlimited, law_in_loop, delayed)
     middle, end = _lagged(target, actuator, WS[R_DECAY_HALF, l])
     q = _damper_vector(WS, l)
-    if DAMPER_HAS_TERMS and kept_terms:
+    if DAMPER_HAS_TERMS and kept_terms:  # both branches whole, not a select (see above)
         terms = _terms_at(WS, R_END_TERMS, l)
         terms_middle, terms_end = damper_terms(middle, q, table), damper_terms(end, q, table)
     else:

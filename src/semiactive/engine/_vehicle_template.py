@@ -33,7 +33,7 @@ import numpy as np
 from semiactive.control.base import on_off_demand, rate_limited
 from semiactive.control.sensing import exact_measure
 from semiactive.engine.kernel import FLAG_OUT_OF_RANGE, biquad, hermite, running_max
-from semiactive.metrics import jerk_sample
+from semiactive.metrics import jerk_sample_kernel as jerk_sample
 
 # <header>
 from semiactive.control.seed import SignSwitching as _Law  # noqa: E402

@@ -22,7 +22,7 @@ def _exact_maps(plan: RunPlan):
         return np.zeros((n, 2, 32))
     rows, row_of_case = unique_rows([plan.damper_parameters[:, j]
                                      for j in range(plan.damper_parameters.shape[1])])
-    levels = np.array([type(plan.damper).level_coefficients(row) for row in rows], dtype=float)
+    levels = type(plan.damper).level_coefficients_of_rows(rows)
     coefficients = levels[row_of_case].reshape(-1)
     combos, combo_of_level = unique_rows([np.repeat(plan.car_values[:, j], 2)
                                           for j in range(5)] + [coefficients])

@@ -637,7 +637,8 @@ def _reference_signals(plan, case, states, demands, mechanics, road_at, forces, 
         velocity = vx[:, j] - vy[:, j]
         coefficient = law_over_samples(damper_class.coefficient_law, velocity, actuator[:, j],
                                        q, table)
-        jerk = iso2631.jerk(point_acc[:, j], 1.0 / plan.dt)
+        jerk = np.concatenate([[0.0], iso2631.jerk_sample(point_acc[1:, j], point_acc[:-1, j],
+                                                          1.0 / plan.dt)])
         opening = (actuator[:, j] if getattr(damper_class, "actuator_is_opening", False)
                    else 0.0 * actuator[:, j])
         _, k1, k2, c2 = (plan.car_values[case, j, i] for i in (1, 2, 3, 4))
