@@ -21,15 +21,6 @@ def _plan(damper, law, road, summary=None, signals=("body_acceleration", "dampin
                       summary=summary)
 
 
-class _SharedTable(sa.dampers.NearLaminarHydraulic):
-    """The near-laminar series with the placeholder table of dampers without one, for every
-    case: a block holds the cases of one table (``fast.lane_cases``), and a ``Hydraulic``'s
-    table differs with every field, so only this way do valves that lag and valves that do not
-    share a block."""
-
-    lookup_table = sa.dampers.Damper.lookup_table
-
-
 SHARED_ROAD = sa.roads.Chirp(end_frequency=8.0, sweep_rate=5.0)
 CASES = {
     "seed law, exact integrator": (sa.dampers.TwoState(c_min=22.0,
@@ -58,11 +49,12 @@ CASES = {
         sa.control.SignSwitching(), SHARED_ROAD),
     # the series' opening terms: a block whose every valve lags starts each step from the
     # terms the last one ended with, a block with an ideal valve (the first five cases)
-    # computes them at the sample; one table for every case (``_SharedTable``), so that with
-    # blocks of 8 cases 8-15 are in a lagged block, with blocks of 16 in the mixed one
+    # computes them at the sample; the series reads no table, so its cases fill their blocks
+    # whatever their tables: with blocks of 8 cases 8-15 are in a lagged block, with blocks of
+    # 16 in the mixed one
     "near-laminar hydraulic, lagged and ideal valves, period and delay": (
-        _SharedTable(critical_flow_number=1e6,
-                     time_constant=np.where(np.arange(N) < 5, 0.0, 0.005)),
+        sa.dampers.Hydraulic(critical_flow_number=1e6,
+                             time_constant=np.where(np.arange(N) < 5, 0.0, 0.005)),
         sa.control.SignSwitching(period=2e-3, delay=3e-3), SHARED_ROAD),
 }
 
@@ -103,7 +95,7 @@ def test_the_runge_kutta_step_in_one_lane_loop_equals_the_step_in_several():
             np.testing.assert_array_equal(a, b)
 
 
-class _SeriesWithoutTerms(_SharedTable):
+class _SeriesWithoutTerms(sa.dampers.NearLaminarHydraulic):
     """The near-laminar series through its ``force_law`` at every stage, no terms kept."""
 
     terms_law = None
@@ -112,21 +104,39 @@ class _SeriesWithoutTerms(_SharedTable):
 
 
 def test_the_kept_opening_terms_give_the_bits_of_the_force_law_at_every_stage():
-    # blocks of 16 on one table: the first all ideal valves (the sample's terms from its
-    # actuator state), the second mixed, the third all lagged (the last step's end terms kept)
+    # blocks of 16: the first all ideal valves (the sample's terms from its actuator state),
+    # the second mixed, the third all lagged (the last step's end terms kept)
     lagged = np.arange(N) >= 21
     fields = dict(critical_flow_number=1e6,
                   time_constant=np.where(lagged, np.linspace(0.002, 0.01, N), 0.0))
     for summary in (None, ["body_acceleration_rms"]):
-        kept = _plan(_SharedTable(**fields), sa.control.SignSwitching(), SHARED_ROAD, summary)
+        kept = _plan(sa.dampers.Hydraulic(**fields), sa.control.SignSwitching(), SHARED_ROAD,
+                     summary)
         every_stage = _plan(_SeriesWithoutTerms(**fields), sa.control.SignSwitching(),
                             SHARED_ROAD, summary)
-        assert kept.damper_forms == (_SharedTable,)
-        lanes = fast.lane_cases(kept.table_of_case, 16)[0]
+        assert kept.damper_forms == (sa.dampers.NearLaminarHydraulic,)
+        lanes = fast.prepare(kept, 16)[1][-2]
         assert [int(np.sum(lagged[lanes[b:b + 16]])) for b in (0, 16, 32)] == [0, 11, 16]
         assert every_stage.damper_forms == (_SeriesWithoutTerms,)
         for a, b in zip(fast.run(kept), fast.run(every_stage)):
             np.testing.assert_array_equal(a, b)
+
+
+def test_dampers_whose_laws_read_no_table_fill_their_blocks():
+    """Near-laminar dampers that differ (a table each, which their laws do not read) run in
+    full blocks, not a case per block, and each case gets what it gets alone."""
+    lags = np.linspace(0.002, 0.01, N)
+    plan = _plan(sa.dampers.Hydraulic(critical_flow_number=1e6, time_constant=lags),
+                 sa.control.SignSwitching(), SHARED_ROAD)
+    assert plan.damper_forms == (sa.dampers.NearLaminarHydraulic,)
+    assert np.unique(plan.table_of_case).size == N
+    lanes, writes = fast.prepare(plan)[1][-2:]
+    assert lanes.size == 48 and np.array_equal(np.sort(lanes[writes]), np.arange(N))
+    summary = fast.run(plan)[1]
+    for i in (0, 17, N - 1):
+        alone = _plan(sa.dampers.Hydraulic(critical_flow_number=1e6, time_constant=lags[i]),
+                      sa.control.SignSwitching(), SHARED_ROAD)
+        np.testing.assert_array_equal(fast.run(alone)[1][0], summary[i])
 
 
 def test_per_case_roads_equal_the_same_roads_run_one_by_one():

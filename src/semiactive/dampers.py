@@ -105,6 +105,10 @@ class Damper:
     one term (``force_law`` itself)."""
     force_of_terms_law: ClassVar = None
     term_count: ClassVar[int] = 0
+    reads_table: ClassVar[bool] = True
+    """Whether the compiled laws read ``lookup_table()``: the kernel runs each table's cases in
+    blocks of their own (one table per block); a class whose laws read none (the near-laminar
+    series) runs all its cases in full blocks, whatever their tables."""
 
     def coefficient_range(self):
         """Softest and firmest damping coefficients (c_min, c_max) [N s/m], used to check the
@@ -631,3 +635,4 @@ class NearLaminarHydraulic(Hydraulic):
     terms_law: ClassVar = staticmethod(_near_laminar_terms)
     force_of_terms_law: ClassVar = staticmethod(_near_laminar_force_of_terms)
     term_count: ClassVar[int] = 4
+    reads_table: ClassVar[bool] = False

@@ -10,8 +10,9 @@ loop is outside, and each phase of a step is one loop over the lanes with no bra
 differs between lanes, which the compiler turns into vector instructions. Blocks run in
 parallel threads (``build.BatchKernel``); lanes that fill a block repeat one of its cases
 and are not written, so every lane runs the same instructions and no result depends on the
-block size or the number of threads. The cases of a block share one damper table
-(``fast.lane_cases``), so that no array view is made inside the lane loops. Per step:
+block size or the number of threads. The cases of a block share one damper table where the
+damper's laws read it (``Damper.reads_table``, ``fast.lane_cases``), so that no array view is
+made inside the lane loops. Per step:
 
 - at a control sample (every ``period_steps`` steps, the same step for every lane) the
   sensing fills each lane's measurement tuple, the law gives its demand (an on-off law through
@@ -457,7 +458,7 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
     exact_sensing = is_exact(sensing)
     case = lane_case[b * BLOCK:(b + 1) * BLOCK]
     writes = lane_writes[b * BLOCK:(b + 1) * BLOCK]
-    table = tables[table_of_case[case[0]]]  # one table per block (``fast.lane_cases``)
+    table = tables[table_of_case[case[0]]]  # the block's table, where its laws read one
     n_p = law_parameters.shape[1]
     n_q = damper_parameters.shape[1]
     WS = np.zeros((ROWS, BLOCK))  # every per-lane value in one array: rows are named below

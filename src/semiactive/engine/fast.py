@@ -157,12 +157,25 @@ def prepare(plan: RunPlan, block: int = build.BLOCK, load=build.compiled, maps: 
     for f, form in enumerate(plan.damper_forms):
         kernel = build.kernel(type(plan.controller), on_off, form, plan.integrator,
                               metrics, laws.shape[1], plan.damper_parameters.shape[1], block)
-        lanes = lane_cases(plan.table_of_case, block, np.flatnonzero(plan.form_of_table == f)
-                           if len(plan.damper_forms) > 1 else None)
+        lanes = _lanes(plan, f, block)
         kernels.append((load(kernel, arguments + lanes), lanes))
     if len(kernels) == 1:
         return kernels[0][0], arguments + kernels[0][1], outputs
     return _EachForm(kernels), arguments + kernels[0][1], outputs
+
+
+def _lanes(plan: RunPlan, form: int, block: int):
+    """``lane_cases`` of the cases of the damper form ``form`` (its index in
+    ``plan.damper_forms``): blocks of one table each where the form's laws read it
+    (``Damper.reads_table``), else the form's cases in full blocks whatever their tables (a
+    batch of 2,000 distinct near-laminar dampers, one per table, had run a case per block of 16
+    lanes: 15.5x the time of 2,000 cases of one damper)."""
+    of_form = plan.form_of_table == form
+    if plan.damper_forms[form].reads_table:
+        return lane_cases(plan.table_of_case, block,
+                          np.flatnonzero(of_form) if len(plan.damper_forms) > 1 else None)
+    group = np.where(of_form[plan.table_of_case], 0, 1)  # the form's cases, one group
+    return lane_cases(group, block, np.array([0]))
 
 
 class _EachForm:
