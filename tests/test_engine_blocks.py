@@ -95,6 +95,32 @@ def test_the_runge_kutta_step_in_one_lane_loop_equals_the_step_in_several():
             np.testing.assert_array_equal(a, b)
 
 
+class _TableWithoutCells(sa.dampers.Hydraulic):
+    """The hydraulic table's force from its terms in lane loops of its own, no cells gathered."""
+
+    cell_width = 0
+    cell_place_law = None
+    force_of_cell_law = None
+
+
+def test_the_gathered_table_cells_give_the_bits_of_the_lookups():
+    # one damper table, the lanes differing by their roads: full blocks, in two groups of
+    # lanes; blocks of 6 leave groups of 3 (a cell copied a number at a time), of 12 one group
+    # of four lanes and two more
+    road = sa.roads.Chirp(end_frequency=8.0, sweep_rate=5.0, amplitude=np.linspace(0.01, 0.05, N))
+    fields = dict(time_constant=np.where(np.arange(N) < 9, 0.0, 0.005))
+    for summary, blocks in ((None, (16, 6)), (["body_acceleration_rms"], (12,))):
+        cells = _plan(sa.dampers.Hydraulic(**fields), sa.control.SignSwitching(), road, summary)
+        lookups = _plan(_TableWithoutCells(**fields), sa.control.SignSwitching(), road, summary)
+        assert cells.damper_forms == (sa.dampers.Hydraulic,)
+        assert lookups.damper_forms == (_TableWithoutCells,)
+        reference = fast.run(lookups)
+        assert np.all(np.isfinite(reference[1]))
+        for block in blocks:
+            for a, b in zip(reference, fast.run(cells, block=block)):
+                np.testing.assert_array_equal(a, b)
+
+
 class _SeriesWithoutTerms(sa.dampers.NearLaminarHydraulic):
     """The near-laminar series through its ``force_law`` at every stage, no terms kept."""
 

@@ -278,6 +278,37 @@ def test_table_cells_interpolate_as_the_corners_do():
             h.table_cells(np.ones(shape))
 
 
+@numba.njit
+def _lookups_and_cell_lookups(cells, speed_scale, velocity, opening):
+    """c_eq by the whole lookup and by its two halves around the cell's loads (the kernel's
+    place in vector code, the gather, the blend in vector code)."""
+    whole, halves = np.empty(velocity.size), np.empty(velocity.size)
+    for n in range(velocity.size):
+        column, weight = h.table_opening_terms(cells, opening[n])
+        whole[n] = h.table_coefficient_of_terms(cells, speed_scale, velocity[n], column, weight)
+        place = int(h.table_cell_place(cells, speed_scale, velocity[n], column))
+        flat = cells.ravel()
+        cell = (flat[place], flat[place + 1], flat[place + 2], flat[place + 3])
+        halves[n] = h.table_coefficient_of_cell(cells, speed_scale, velocity[n], weight, cell)
+    return whole, halves
+
+
+def test_a_lookup_split_at_its_cell_gives_the_lookups_bits():
+    """The place of the cell, its numbers read there and the blend give the lookup's bits,
+    inside the table, beyond its last speed, at its grid points and at both signs."""
+    rng = np.random.default_rng(12)
+    cells = h.table_cells(rng.uniform(1e2, 1e4, (9, 6)))
+    max_speed = 2.0
+    speeds, openings = h.damping_table_grid(max_speed, 9, 6)
+    grid_v, grid_k = np.meshgrid(np.concatenate([speeds, -speeds]), openings)
+    velocity = np.concatenate([rng.uniform(-2.5, 2.5, 800), grid_v.ravel(), [0.0, -0.0]])
+    opening = np.concatenate([rng.uniform(-0.1, 1.1, 800), grid_k.ravel(), [0.0, 1.0]])
+    whole, halves = _lookups_and_cell_lookups(cells, cells.shape[0] / max_speed, velocity,
+                                              opening)
+    np.testing.assert_array_equal(halves, whole)
+    assert np.ptp(whole) > 0
+
+
 def _series_forces(velocity, opening, critical, leakage=0.0):
     valve, bypass, fluid = seed_damper(critical)
     sums = h.near_laminar_sums(valve, bypass, NU, CQ, critical)

@@ -88,7 +88,9 @@ class Damper:
     force_vectorises: ClassVar[bool] = True
     """Whether ``force_law`` compiles to vector code across cases (arithmetic only): the
     Runge-Kutta kernel then runs each step in one lane loop; False (the hydraulic table's
-    lookup, whose gathers stay scalar) gives the force lane loops of its own."""
+    lookup, whose gathers LLVM leaves scalar) gives the stages lane loops of their own, with
+    the lanes' table cells gathered between them (``cell_width``) or, without cells, the
+    force in a lane loop of its own."""
     range_fields: ClassVar[tuple[str, ...]] = ()
     """The fields that set ``coefficient_range`` most directly (named when the firmest
     coefficient makes the step too large)."""
@@ -105,6 +107,18 @@ class Damper:
     one term (``force_law`` itself)."""
     force_of_terms_law: ClassVar = None
     term_count: ClassVar[int] = 0
+    cell_width: ClassVar[int] = 0
+    """Optional, for a force that reads its table at a place that depends on the velocity (a
+    lookup): how many neighbouring numbers of ``lookup_table()`` it reads there (a cell), with
+    ``cell_place_law(velocity, terms, q, table)`` the flat index (C order, a whole number as a
+    float) of the cell's first number and ``force_of_cell_law(velocity, cell, terms, q,
+    table)`` the force from the cell (a tuple of ``cell_width`` floats):
+    ``force_of_terms_law(v, terms, q, table) == force_of_cell_law(v, cell, terms, q, table)``
+    to the bit, the cell read at ``cell_place_law(v, terms, q, table)``. Both are arithmetic,
+    so that the Runge-Kutta kernel runs them in vector code and gathers the lanes' cells in
+    between (``engine.kernel.gather_cells``). Needs ``terms_law``; 0: no cells."""
+    cell_place_law: ClassVar = None
+    force_of_cell_law: ClassVar = None
     reads_table: ClassVar[bool] = True
     """Whether the compiled laws read ``lookup_table()``: the kernel runs each table's cases in
     blocks of their own (one table per block); a class whose laws read none (the near-laminar
@@ -351,10 +365,30 @@ def _hydraulic_table_terms(opening, q, table):
 
 
 @numba.njit(inline="always")
+def _table_force(velocity, coefficient):
+    """The force -c v [N] on the body, the product rounded on its own (a multiply-add of +0,
+    which a kernel's ``contract`` cannot fuse into the sum it enters): the same bits whether
+    the kernel computes it in the lane loop that adds it to the spring's force or in a lane
+    loop of its own (a zero force is +0)."""
+    return hydraulics._fused_multiply_add(-velocity, coefficient, 0.0)
+
+
+@numba.njit(inline="always")
 def _hydraulic_table_force_of_terms(velocity, terms, q, table):
     column, weight = terms
-    return -velocity * hydraulics.table_coefficient_of_terms(table, q[_SPEED_SCALE], velocity,
-                                                              column, weight)
+    return _table_force(velocity, hydraulics.table_coefficient_of_terms(
+        table, q[_SPEED_SCALE], velocity, column, weight))
+
+
+@numba.njit(inline="always")
+def _hydraulic_table_cell_place(velocity, terms, q, table):
+    return hydraulics.table_cell_place(table, q[_SPEED_SCALE], velocity, terms[0])
+
+
+@numba.njit(inline="always")
+def _hydraulic_table_force_of_cell(velocity, cell, terms, q, table):
+    return _table_force(velocity, hydraulics.table_coefficient_of_cell(
+        table, q[_SPEED_SCALE], velocity, terms[1], cell))
 
 
 @numba.njit(inline="always")
@@ -482,6 +516,9 @@ class Hydraulic(Damper):
     terms_law: ClassVar = staticmethod(_hydraulic_table_terms)
     force_of_terms_law: ClassVar = staticmethod(_hydraulic_table_force_of_terms)
     term_count: ClassVar[int] = 2
+    cell_width: ClassVar[int] = hydraulics.CELL_WIDTH
+    cell_place_law: ClassVar = staticmethod(_hydraulic_table_cell_place)
+    force_of_cell_law: ClassVar = staticmethod(_hydraulic_table_force_of_cell)
 
     def __post_init__(self):
         check_fields(self, {
@@ -635,4 +672,7 @@ class NearLaminarHydraulic(Hydraulic):
     terms_law: ClassVar = staticmethod(_near_laminar_terms)
     force_of_terms_law: ClassVar = staticmethod(_near_laminar_force_of_terms)
     term_count: ClassVar[int] = 4
+    cell_width: ClassVar[int] = 0
+    cell_place_law: ClassVar = None
+    force_of_cell_law: ClassVar = None
     reads_table: ClassVar[bool] = False

@@ -286,20 +286,53 @@ def table_opening_terms(cells, opening):
     return float(CELL_WIDTH * j), u - j
 
 
+@numba.njit(inline="always")
+def _table_speed_row(rows, speed_scale, speed):
+    """(i, s): the row [-] of the ``rows`` speed rows of ``table_cells`` at or below the
+    ``speed`` [m/s] (its sign ignored, scaled by ``speed_scale`` [s/m], clamped to the table)
+    and its fraction s in [0, 1] to the next speed [-]."""
+    s = min(abs(speed) * speed_scale, float(rows))
+    i = min(int(s), rows - 1)
+    return i, s - i
+
+
+@numba.njit(inline="always")
+def _table_blend(s, weight, corner, d_k, d_v, d_vk):
+    """The bilinear value c + t d_k + s (d_v + t d_vk) [N s/m] of one cell of ``table_cells``
+    at its fractions ``s`` in speed and ``weight`` t in opening [-]."""
+    fma = _fused_multiply_add
+    return fma(s, fma(weight, d_vk, d_v), fma(weight, d_k, corner))
+
+
 @numba.njit(cache=True, fastmath=False)
 def table_coefficient_of_terms(cells, speed_scale, speed, column, weight):
     """c_eq [N s/m] from ``table_cells``, bilinear in (|v|, sqrt k), at the ``speed`` [m/s]
     (clamped to the table, scaled by ``speed_scale`` = (speeds - 1) / max_speed [s/m]) and the
     opening's ``table_opening_terms`` (``column``, ``weight``) [-]."""
-    rows = cells.shape[0]
-    s = min(abs(speed) * speed_scale, float(rows))
-    i = min(int(s), rows - 1)
-    s -= i
+    i, s = _table_speed_row(cells.shape[0], speed_scale, speed)
     # unsigned indices (never negative here): no wrap-around code for negative ones
     i0, j0 = np.uintp(i), np.uintp(column)
-    fma = _fused_multiply_add
-    return fma(s, fma(weight, cells[i0, j0 + np.uintp(3)], cells[i0, j0 + np.uintp(2)]),
-               fma(weight, cells[i0, j0 + np.uintp(1)], cells[i0, j0]))
+    return _table_blend(s, weight, cells[i0, j0], cells[i0, j0 + np.uintp(1)],
+                        cells[i0, j0 + np.uintp(2)], cells[i0, j0 + np.uintp(3)])
+
+
+@numba.njit(inline="always")
+def table_cell_place(cells, speed_scale, speed, column):
+    """The flat index [-] (C order, a whole number as a float) in ``table_cells`` of the first
+    of the CELL_WIDTH numbers ``table_coefficient_of_terms`` reads at this ``speed`` [m/s]
+    (scaled by ``speed_scale`` [s/m]) and the opening's ``column`` [-]: the part of the lookup
+    before its loads, which a kernel computes in vector code and whose cells it gathers."""
+    i = _table_speed_row(cells.shape[0], speed_scale, speed)[0]
+    return float(i * cells.shape[1]) + column
+
+
+@numba.njit(inline="always")
+def table_coefficient_of_cell(cells, speed_scale, speed, weight, cell):
+    """``table_coefficient_of_terms`` [N s/m] from the ``cell`` [N s/m] (its CELL_WIDTH numbers,
+    read at ``table_cell_place``) at this ``speed`` [m/s] and opening ``weight`` [-], the same
+    bits: the part of the lookup after its loads, in vector code."""
+    s = _table_speed_row(cells.shape[0], speed_scale, speed)[1]
+    return _table_blend(s, weight, cell[0], cell[1], cell[2], cell[3])
 
 
 NEAR_LAMINAR_TOLERANCE = 1e-4

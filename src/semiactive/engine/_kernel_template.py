@@ -28,10 +28,12 @@ made inside the lane loops. Per step:
   exact exponential solution within the step, any damper force law, and the road from the
   cubic Hermite interpolant of its samples (the same road model the EXACT maps assume).
   With a force law that vectorises (``Damper.force_vectorises``) the whole step is one lane
-  loop, its stage states in registers; a table's force (its gathers stay scalar) runs in lane
-  loops of its own between the stages', which keep their states in the workspace. A damper's
-  actuator terms (``Damper.terms_law``) are computed once per actuator state of a step, in
-  vector code.
+  loop, its stage states in registers; otherwise the stages' lane loops keep their states in
+  the workspace, in two groups of lanes, and between them the lanes' table cells are gathered
+  (``Damper.cell_width``: the loops compute the cells' places and blend them in vector code)
+  or, for a force that reads no cells, the forces computed in a lane loop of their own. A
+  damper's actuator terms (``Damper.terms_law``) are computed once per actuator state of a
+  step, in vector code.
 
 The summary leaves out the warm-up, the first ``warm_steps`` samples: at step ``warm_steps``
 (the same for every lane, a branch outside the lane loops) every accumulator starts again
@@ -53,8 +55,8 @@ import numpy as np
 
 from semiactive.control.base import on_off_demand, rate_limited
 from semiactive.control.sensing import N_ESTIMATOR, exact_measure, is_exact, measure
-from semiactive.engine.kernel import (EXACT, FLAG_OUT_OF_RANGE, accelerations, biquad, hermite,
-                                     running_max)
+from semiactive.engine.kernel import (EXACT, FLAG_OUT_OF_RANGE, accelerations, biquad,
+                                     gather_cells, hermite, running_max)
 from semiactive.metrics import jerk_sample_kernel as jerk_sample
 
 # <header>
@@ -76,6 +78,7 @@ IMPORTABLE = True
 INTEGRATOR = EXACT
 N_TERMS = 1
 DAMPER_HAS_TERMS = False
+CELL_WIDTH = 0
 BLOCK = 16
 CHUNK = 32
 N_ACCUMULATORS = 1
@@ -105,7 +108,11 @@ R_K_ROAD = R_K_FORCE + 1
 R_K_RATES = R_K_ROAD + 2
 R_K_TERMS = R_K_RATES + 6  # the damper's actuator terms at the sample, mid-step and end
 R_END_TERMS = R_K_TERMS + 2 * N_TERMS  # the end's, which the next step's sample reads
-ROWS = R_K_TERMS + 3 * N_TERMS
+R_K_PLACE = R_K_TERMS + 3 * N_TERMS  # the stage's table cell: its place, then its numbers
+R_K_CELL = R_K_PLACE + 1
+ROWS = R_K_CELL + CELL_WIDTH
+HALF = BLOCK // 2  # the phased step's two groups of lanes
+REST = BLOCK - HALF
 
 
 @numba.njit(inline="always")
@@ -123,6 +130,12 @@ if DAMPER_HAS_TERMS:
     damper_terms, damper_force_of_terms = _Damper.terms_law, _Damper.force_of_terms_law
 else:
     damper_terms, damper_force_of_terms = _actuator_as_term, _force_of_actuator_term
+# the force from a table cell (``Damper.cell_width``), or from the terms in lane loops of its
+# own (``_stage_inputs``), where neither cell law is called
+if CELL_WIDTH > 0:
+    damper_cell_place, damper_force_of_cell = _Damper.cell_place_law, _Damper.force_of_cell_law
+else:
+    damper_cell_place = damper_force_of_cell = damper_force_of_terms
 
 
 @numba.njit(inline="always")
@@ -137,6 +150,14 @@ def _damper_vector(WS, l):
     # <damper_tuple>
     return (WS[R_Q, l], WS[R_Q + 1, l])
     # </damper_tuple>
+
+
+@numba.njit(inline="always")
+def _cell_at(WS, l):
+    """The table cell of lane ``l``'s stage, gathered into rows R_K_CELL on."""
+    # <cell_tuple>
+    return (WS[R_K_CELL + 0, l],)
+    # </cell_tuple>
 
 
 @numba.njit(inline="always")
@@ -332,23 +353,48 @@ def _rates(WS, l, x, vx, y, vy, zs, vzs, fd):
 
 
 @numba.njit(inline="always")
-def _stage_forces(WS, table, terms_row):
-    """Every lane's damper force [N] at its Runge-Kutta stage state, with the actuator terms
-    of workspace rows ``terms_row`` on, into row R_K_FORCE: a lane loop of its own, so that a
-    force law that does not vectorise (a table's gathers) leaves the other phases vectorised
-    and its lanes' independent lookups overlap."""
-    for l in range(BLOCK):
-        WS[R_K_FORCE, l] = damper_force_of_terms(WS[R_K_STATE + 1, l] - WS[R_K_STATE + 3, l],
-                                                 _terms_at(WS, terms_row, l),
-                                                 _damper_vector(WS, l), table)
+def _stage_place(WS, l, table, terms_row):
+    """Lane ``l``'s table cell place at its stage state with the actuator terms of rows
+    ``terms_row`` on, into row R_K_PLACE (a force from a cell; nothing otherwise)."""
+    if CELL_WIDTH > 0:
+        WS[R_K_PLACE, l] = damper_cell_place(WS[R_K_STATE + 1, l] - WS[R_K_STATE + 3, l],
+                                             _terms_at(WS, terms_row, l),
+                                             _damper_vector(WS, l), table)
 
 
 @numba.njit(inline="always")
-def _stage_rates(WS, l, zs, vzs):
+def _stage_inputs(WS, table, first_lane, lanes, terms_row):
+    """Between two lane loops of the phased step, for the ``lanes`` lanes from ``first_lane``
+    on: their table cells gathered from their places (``gather_cells``), or, for a force law
+    that does not vectorise and reads no cells, their damper forces at their stage states
+    into row R_K_FORCE, in a lane loop of its own (its lanes' work independent, so that it
+    overlaps)."""
+    if CELL_WIDTH > 0:
+        gather_cells(WS, R_K_PLACE, R_K_CELL, table, first_lane, lanes, CELL_WIDTH)
+    else:
+        for l in range(first_lane, first_lane + lanes):
+            WS[R_K_FORCE, l] = damper_force_of_terms(
+                WS[R_K_STATE + 1, l] - WS[R_K_STATE + 3, l], _terms_at(WS, terms_row, l),
+                _damper_vector(WS, l), table)
+
+
+@numba.njit(inline="always")
+def _stage_force(WS, l, table, terms_row):
+    """The damper force [N] of lane ``l`` at its stage state (its cell's, with the terms of
+    rows ``terms_row`` on, or row R_K_FORCE's)."""
+    if CELL_WIDTH > 0:
+        return damper_force_of_cell(WS[R_K_STATE + 1, l] - WS[R_K_STATE + 3, l], _cell_at(WS, l),
+                                    _terms_at(WS, terms_row, l), _damper_vector(WS, l), table)
+    return WS[R_K_FORCE, l]
+
+
+@numba.njit(inline="always")
+def _stage_rates(WS, l, table, terms_row, zs, vzs):
     """(body, wheel) accelerations [m/s^2] of lane ``l`` at its stage state in the workspace,
-    under the road ``zs`` [m], ``vzs`` [m/s] and the stage's force (row R_K_FORCE)."""
+    under the road ``zs`` [m], ``vzs`` [m/s] and the stage's damper force (``_stage_force``
+    with the terms of rows ``terms_row`` on)."""
     return _rates(WS, l, WS[R_K_STATE, l], WS[R_K_STATE + 1, l], WS[R_K_STATE + 2, l],
-                  WS[R_K_STATE + 3, l], zs, vzs, WS[R_K_FORCE, l])
+                  WS[R_K_STATE + 3, l], zs, vzs, _stage_force(WS, l, table, terms_row))
 
 
 @numba.njit(inline="always")
@@ -416,6 +462,65 @@ def _rk4_lane(WS, l, table, first, unlimited, law_in_loop, delayed, kept_terms, 
     WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l] = _rk4_state(
         x, vx, y, vy, a1, a2, a3, a4, b1, b2, b3, b4, dt)
     WS[R_ACTUATOR, l] = end
+
+
+@numba.njit(inline="always")
+def _phase_sample(WS, first_lane, lanes, table, first, unlimited, law_in_loop, delayed):
+    """The phased step's first lane loop, over ``lanes`` lanes from ``first_lane`` on: the law
+    and the actuator at the sample, at mid-step and at the end, and their terms, in vector
+    code; the first stage's state (the step's start) and its cell place."""
+    for l in range(first_lane, first_lane + lanes):
+        target, actuator = _actuate(WS, l, table, first, unlimited, law_in_loop, delayed)
+        middle, end = _lagged(target, actuator, WS[R_DECAY_HALF, l])
+        WS[R_K_ACTUATOR, l], WS[R_K_ACTUATOR + 1, l] = actuator, end
+        q = _damper_vector(WS, l)
+        _keep_terms(WS, R_K_TERMS, l, damper_terms(actuator, q, table))
+        _keep_terms(WS, R_K_TERMS + N_TERMS, l, damper_terms(middle, q, table))
+        _keep_terms(WS, R_END_TERMS, l, damper_terms(end, q, table))
+        for j in range(4):
+            WS[R_K_STATE + j, l] = WS[R_X + j, l]
+        _stage_place(WS, l, table, R_K_TERMS)
+
+
+@numba.njit(inline="always")
+def _phase_first_stage(WS, first_lane, lanes, table, first, delayed, f0, f1, f2, f3, dt):
+    """The first stage's accelerations (the sample's: the metrics take them), the road at
+    mid-step, and the second stage's state and cell place."""
+    for l in range(first_lane, first_lane + lanes):
+        a1, b1 = _sample(WS, l, table, _stage_force(WS, l, table, R_K_TERMS),
+                         WS[R_K_ACTUATOR, l], first, delayed, f0, f1, f2, f3, dt)
+        WS[R_K_ROAD, l], WS[R_K_ROAD + 1, l] = hermite(WS[R_Z, l], WS[R_VZ, l], WS[R_Z1, l],
+                                                       WS[R_V1, l], 0.5, dt)
+        WS[R_K_RATES, l], WS[R_K_RATES + 1, l] = a1, b1
+        _next_stage(WS, l, 0.5 * dt, a1, b1)
+        _stage_place(WS, l, table, R_K_TERMS + N_TERMS)
+
+
+@numba.njit(inline="always")
+def _phase_inner_stage(WS, first_lane, lanes, table, rates_row, step, next_terms_row):
+    """The second or third stage's accelerations (at mid-step, into rows ``rates_row`` and
+    on) and the next stage's state (the start advanced by ``step`` [s]) and its cell place
+    (with the terms of rows ``next_terms_row`` on)."""
+    for l in range(first_lane, first_lane + lanes):
+        a, b = _stage_rates(WS, l, table, R_K_TERMS + N_TERMS, WS[R_K_ROAD, l],
+                            WS[R_K_ROAD + 1, l])
+        WS[rates_row, l], WS[rates_row + 1, l] = a, b
+        _next_stage(WS, l, step, a, b)
+        _stage_place(WS, l, table, next_terms_row)
+
+
+@numba.njit(inline="always")
+def _phase_last_stage(WS, first_lane, lanes, table, dt):
+    """The last stage's accelerations and the step's new state and actuator state."""
+    for l in range(first_lane, first_lane + lanes):
+        a4, b4 = _stage_rates(WS, l, table, R_END_TERMS, WS[R_Z1, l], WS[R_V1, l])
+        a1, b1 = WS[R_K_RATES, l], WS[R_K_RATES + 1, l]
+        a2, b2 = WS[R_K_RATES + 2, l], WS[R_K_RATES + 3, l]
+        a3, b3 = WS[R_K_RATES + 4, l], WS[R_K_RATES + 5, l]
+        WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l] = _rk4_state(
+            WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l], a1, a2, a3, a4, b1, b2, b3, b4,
+            dt)
+        WS[R_ACTUATOR, l] = WS[R_K_ACTUATOR + 1, l]
 
 
 @numba.njit(cache=True, nogil=True, fastmath={"contract"}, error_model="numpy")
@@ -568,46 +673,28 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
             for l in range(BLOCK):
                 _rk4_lane(WS, l, table, first, unlimited, law_in_loop, delayed, kept_terms, f0,
                           f1, f2, f3, dt)
-        else:  # the force in lane loops of its own (``_stage_forces``), the stages in WS
-            for l in range(BLOCK):  # the actuator at the sample, at mid-step and at the end,
-                target, actuator = _actuate(WS, l, table, first, unlimited, law_in_loop,
-                                            delayed)  # and their terms, in vector code
-                middle, end = _lagged(target, actuator, WS[R_DECAY_HALF, l])
-                WS[R_K_ACTUATOR, l], WS[R_K_ACTUATOR + 1, l] = actuator, end
-                q = _damper_vector(WS, l)
-                _keep_terms(WS, R_K_TERMS, l, damper_terms(actuator, q, table))
-                _keep_terms(WS, R_K_TERMS + N_TERMS, l, damper_terms(middle, q, table))
-                _keep_terms(WS, R_END_TERMS, l, damper_terms(end, q, table))
-                for j in range(4):
-                    WS[R_K_STATE + j, l] = WS[R_X + j, l]
-            _stage_forces(WS, table, R_K_TERMS)
-            for l in range(BLOCK):
-                a1, b1 = _sample(WS, l, table, WS[R_K_FORCE, l], WS[R_K_ACTUATOR, l], first,
-                                 delayed, f0, f1, f2, f3, dt)
-                WS[R_K_ROAD, l], WS[R_K_ROAD + 1, l] = hermite(WS[R_Z, l], WS[R_VZ, l],
-                                                               WS[R_Z1, l], WS[R_V1, l], 0.5, dt)
-                WS[R_K_RATES, l], WS[R_K_RATES + 1, l] = a1, b1
-                _next_stage(WS, l, 0.5 * dt, a1, b1)
-            _stage_forces(WS, table, R_K_TERMS + N_TERMS)
-            for l in range(BLOCK):
-                a2, b2 = _stage_rates(WS, l, WS[R_K_ROAD, l], WS[R_K_ROAD + 1, l])
-                WS[R_K_RATES + 2, l], WS[R_K_RATES + 3, l] = a2, b2
-                _next_stage(WS, l, 0.5 * dt, a2, b2)
-            _stage_forces(WS, table, R_K_TERMS + N_TERMS)
-            for l in range(BLOCK):
-                a3, b3 = _stage_rates(WS, l, WS[R_K_ROAD, l], WS[R_K_ROAD + 1, l])
-                WS[R_K_RATES + 4, l], WS[R_K_RATES + 5, l] = a3, b3
-                _next_stage(WS, l, dt, a3, b3)
-            _stage_forces(WS, table, R_END_TERMS)
-            for l in range(BLOCK):
-                a4, b4 = _stage_rates(WS, l, WS[R_Z1, l], WS[R_V1, l])
-                a1, b1 = WS[R_K_RATES, l], WS[R_K_RATES + 1, l]
-                a2, b2 = WS[R_K_RATES + 2, l], WS[R_K_RATES + 3, l]
-                a3, b3 = WS[R_K_RATES + 4, l], WS[R_K_RATES + 5, l]
-                WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l] = _rk4_state(
-                    WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l], a1, a2, a3, a4, b1, b2,
-                    b3, b4, dt)
-                WS[R_ACTUATOR, l] = WS[R_K_ACTUATOR + 1, l]
+        else:  # the phased step: vector lane loops, the stages in WS, between them the
+            # lanes' cells gathered (or their forces computed); in two groups of lanes, so that
+            # one group's gather overlaps the other's vector code
+            _phase_sample(WS, 0, HALF, table, first, unlimited, law_in_loop, delayed)
+            _stage_inputs(WS, table, 0, HALF, R_K_TERMS)
+            _phase_sample(WS, HALF, REST, table, first, unlimited, law_in_loop, delayed)
+            _stage_inputs(WS, table, HALF, REST, R_K_TERMS)
+            _phase_first_stage(WS, 0, HALF, table, first, delayed, f0, f1, f2, f3, dt)
+            _stage_inputs(WS, table, 0, HALF, R_K_TERMS + N_TERMS)
+            _phase_first_stage(WS, HALF, REST, table, first, delayed, f0, f1, f2, f3, dt)
+            _stage_inputs(WS, table, HALF, REST, R_K_TERMS + N_TERMS)
+            _phase_inner_stage(WS, 0, HALF, table, R_K_RATES + 2, 0.5 * dt, R_K_TERMS + N_TERMS)
+            _stage_inputs(WS, table, 0, HALF, R_K_TERMS + N_TERMS)
+            _phase_inner_stage(WS, HALF, REST, table, R_K_RATES + 2, 0.5 * dt,
+                               R_K_TERMS + N_TERMS)
+            _stage_inputs(WS, table, HALF, REST, R_K_TERMS + N_TERMS)
+            _phase_inner_stage(WS, 0, HALF, table, R_K_RATES + 4, dt, R_END_TERMS)
+            _stage_inputs(WS, table, 0, HALF, R_END_TERMS)
+            _phase_inner_stage(WS, HALF, REST, table, R_K_RATES + 4, dt, R_END_TERMS)
+            _stage_inputs(WS, table, HALF, REST, R_END_TERMS)
+            _phase_last_stage(WS, 0, HALF, table, dt)
+            _phase_last_stage(WS, HALF, REST, table, dt)
         if delay_steps > 0:  # this step's demand enters the delay line (every slot at first)
             slot = k % (delay_steps + 1)
             for s in range(0 if first else slot, delay_steps + 1 if first else slot + 1):

@@ -203,7 +203,8 @@ def _terms_lines(damper_class):
     own (``Damper.terms_law``; the template binds them, or the actuator state as the one term)
     and how many."""
     return [f"N_TERMS = {term_count(damper_class)}",
-            f"DAMPER_HAS_TERMS = {damper_class.terms_law is not None}"]
+            f"DAMPER_HAS_TERMS = {damper_class.terms_law is not None}",
+            f"CELL_WIDTH = {int(damper_class.cell_width)}"]
 
 
 def term_count(damper_class) -> int:
@@ -315,6 +316,7 @@ def source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block=BL
         "header": header, "law_tuple": _tuple_lines("R_P", n_p),
         "damper_tuple": _tuple_lines("R_Q", n_q),
         "terms_tuple": _tuple_lines("row", term_count(damper_class)),
+        "cell_tuple": _tuple_lines("R_K_CELL", int(damper_class.cell_width)),
         "signals": _signal_lines(),
         "accumulate": accumulate, "finish": finish})
 

@@ -1,8 +1,9 @@
 """Compiled building blocks of the batch kernel (``_kernel_template``, ``build``).
 
 Plain numba functions inlined into every generated kernel: the quarter car's accelerations,
-the cubic Hermite road and one section of the comfort weighting filter. The constants name
-the integrators and the flags the kernel counts.
+the cubic Hermite road, one section of the comfort weighting filter, the running maximum and
+the gather of a block's table cells. The constants name the integrators and the flags the
+kernel counts.
 """
 
 from __future__ import annotations
@@ -68,6 +69,77 @@ def running_max(typing_context, value, term):
         return builder.call(maxnum, [context.cast(builder, a, t, types.float64) for a, t in
                                      zip(arguments, signature.args)])
     return types.float64(value, term), codegen
+
+
+_GATHER_GROUP = 4  # lanes whose cells one group of vector loads and shuffles moves
+
+
+@intrinsic
+def gather_cells(typing_context, workspace, place_row, cell_row, table, first_lane, lanes,
+                 width):
+    """Copy, for each of the ``lanes`` lanes from ``first_lane`` on (integer constants), the
+    ``width`` neighbouring numbers of ``table`` from the flat index (C order) in workspace row
+    ``place_row`` into workspace rows ``cell_row`` to ``cell_row + width - 1``: the lanes'
+    table cells, gathered between two lane loops of vector code (``Damper.cell_width``).
+
+    workspace : 2-D C-contiguous float array (rows, lanes of the block); table : 2-D
+    C-contiguous float array; the places are whole numbers as floats, within the table.
+    Where ``width`` is 4 (``hydraulics.CELL_WIDTH``), four lanes at a time: each lane's cell
+    one vector load, the four transposed by shuffles into one vector store per row, so that
+    the lane loop after reads whole vectors from its rows. A scalar copy per number (the
+    lanes' lookups in a lane loop of their own, or in the lane loop itself) cost as much as
+    the rest of the hydraulic table's step; a vector load of numbers written by scalar stores
+    also waits for them to reach the cache, where a vector store's are forwarded
+    (docs/engine.md, "Speed"). Other widths and the lanes past the last group of four are
+    copied one number at a time."""
+    literal = (first_lane, lanes, width)
+    if not (all(isinstance(value, types.IntegerLiteral) for value in literal)
+            and all(isinstance(array, types.Array) and array.ndim == 2 and array.layout == "C"
+                    and array.dtype == types.float64 for array in (workspace, table))):
+        return None
+    first, count, cell_width = (value.literal_value for value in literal)
+
+    def codegen(context, builder, signature, arguments):
+        ir = llvmlite.ir
+        i32, i64 = ir.IntType(32), ir.IntType(64)
+        group = ir.VectorType(ir.DoubleType(), _GATHER_GROUP)
+        rows = context.make_array(signature.args[0])(context, builder, arguments[0])
+        cells = context.make_array(signature.args[3])(context, builder, arguments[3])
+        place, cell = (context.cast(builder, arguments[k], signature.args[k], types.int64)
+                       for k in (1, 2))
+        lanes_per_row = builder.extract_value(rows.shape, 1)
+
+        def at_row(row, lane, offset=0):  # the address of (row + offset, lane) of workspace
+            row = builder.add(row, ir.Constant(i64, offset))
+            return builder.gep(rows.data, [builder.add(builder.mul(row, lanes_per_row),
+                                                       ir.Constant(i64, lane))])
+
+        def vector_at(address):
+            return builder.bitcast(address, group.as_pointer())
+
+        def shuffle(a, b, mask):
+            return builder.shuffle_vector(a, b, ir.Constant(ir.VectorType(i32, len(mask)), mask))
+
+        lane = first
+        while cell_width == _GATHER_GROUP and lane + _GATHER_GROUP <= first + count:
+            index = builder.fptoui(builder.load(vector_at(at_row(place, lane)), align=8),
+                                   ir.VectorType(i64, _GATHER_GROUP))
+            v = [builder.load(vector_at(builder.gep(cells.data, [builder.extract_element(
+                index, ir.Constant(i32, m))])), align=8) for m in range(_GATHER_GROUP)]
+            even_01, odd_01 = shuffle(v[0], v[1], [0, 4, 2, 6]), shuffle(v[0], v[1], [1, 5, 3, 7])
+            even_23, odd_23 = shuffle(v[2], v[3], [0, 4, 2, 6]), shuffle(v[2], v[3], [1, 5, 3, 7])
+            numbers = (shuffle(even_01, even_23, [0, 1, 4, 5]), shuffle(odd_01, odd_23, [0, 1, 4, 5]),
+                       shuffle(even_01, even_23, [2, 3, 6, 7]), shuffle(odd_01, odd_23, [2, 3, 6, 7]))
+            for j, values in enumerate(numbers):  # number j of the four lanes' cells
+                builder.store(values, vector_at(at_row(cell, lane, j)), align=8)
+            lane += _GATHER_GROUP
+        for lane in range(lane, first + count):
+            index = builder.fptoui(builder.load(at_row(place, lane)), i64)
+            for j in range(cell_width):
+                number = builder.gep(cells.data, [builder.add(index, ir.Constant(i64, j))])
+                builder.store(builder.load(number), at_row(cell, lane, j))
+        return context.get_dummy_value()
+    return types.void(workspace, place_row, cell_row, table, first_lane, lanes, width), codegen
 
 
 def pad_sections(sos):
