@@ -106,10 +106,10 @@ class _TableWithoutCells(sa.dampers.Hydraulic):
 def test_the_gathered_table_cells_give_the_bits_of_the_lookups():
     # one damper table, the lanes differing by their roads: full blocks, in two groups of
     # lanes; blocks of 6 leave groups of 3 (a cell copied a number at a time), of 12 one group
-    # of four lanes and two more
+    # of four lanes and two more, of 64 (the phased step's largest) eight groups of four
     road = sa.roads.Chirp(end_frequency=8.0, sweep_rate=5.0, amplitude=np.linspace(0.01, 0.05, N))
     fields = dict(time_constant=np.where(np.arange(N) < 9, 0.0, 0.005))
-    for summary, blocks in ((None, (16, 6)), (["body_acceleration_rms"], (12,))):
+    for summary, blocks in ((None, (16, 6)), (["body_acceleration_rms"], (12, 64))):
         cells = _plan(sa.dampers.Hydraulic(**fields), sa.control.SignSwitching(), road, summary)
         lookups = _plan(_TableWithoutCells(**fields), sa.control.SignSwitching(), road, summary)
         assert cells.damper_forms == (sa.dampers.Hydraulic,)
@@ -119,6 +119,24 @@ def test_the_gathered_table_cells_give_the_bits_of_the_lookups():
         for block in blocks:
             for a, b in zip(reference, fast.run(cells, block=block)):
                 np.testing.assert_array_equal(a, b)
+
+
+def test_a_phased_step_takes_larger_blocks_where_its_tables_fill_them():
+    many = _plan(sa.dampers.Hydraulic(), sa.control.SignSwitching(),
+                 sa.roads.Chirp(amplitude=np.linspace(0.01, 0.05, 200)))
+    assert fast.form_block(many, 0) == 64  # 256 lanes, against 208 in blocks of 16
+    # 70 cases: 128 lanes in blocks of 64, 96 in blocks of 32, against 80 in blocks of 16
+    assert fast.form_block(_plan(sa.dampers.Hydraulic(), sa.control.SignSwitching(),
+                                 sa.roads.Chirp(amplitude=np.linspace(0.01, 0.05, 70))), 0) == 32
+    # a table per case: a block each, of 16 lanes; the series and the exact maps: 16
+    one_each = _plan(sa.dampers.Hydraulic(max_speed=np.linspace(3.0, 6.0, N)),
+                     sa.control.SignSwitching(), SHARED_ROAD)
+    series = _plan(sa.dampers.Hydraulic(critical_flow_number=1e6), sa.control.SignSwitching(),
+                   sa.roads.Chirp(amplitude=np.linspace(0.01, 0.05, 200)))
+    exact = _plan(sa.dampers.TwoState(c_min=22.0, c_max=np.linspace(1500, 3000, 200)),
+                  sa.control.SignSwitching(), SHARED_ROAD)
+    for plan in (one_each, series, exact):
+        assert fast.form_block(plan, 0) == build.BLOCK
 
 
 class _SeriesWithoutTerms(sa.dampers.NearLaminarHydraulic):

@@ -226,6 +226,8 @@ ACCELERATIONS = {"body_acceleration", "wheel_acceleration"}
 
 BLOCK = 16
 """Cases advanced in lockstep by one kernel loop (a multiple of every vector width)."""
+PHASED_BLOCKS = (64, 32)
+"""Larger blocks for a Runge-Kutta step in phases, tried in this order (``fast.form_block``)."""
 CHUNK = 32
 """Road samples per lane copied at a time into the block's L1-resident road buffer."""
 

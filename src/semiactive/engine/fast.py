@@ -12,7 +12,7 @@ import numpy as np
 from . import build
 from ..signals import summary_keys
 from .batch import RunPlan, keep_indices, unique_rows
-from .kernel import EXACT, N_FLAGS, FLAG_OUT_OF_RANGE, pad_sections
+from .kernel import EXACT, N_FLAGS, FLAG_OUT_OF_RANGE, RK4, pad_sections
 from .linear import exact_step_matrices
 
 def _exact_maps(plan: RunPlan):
@@ -130,9 +130,11 @@ def streamed_metrics(metrics):
     return summary_keys(True) if tuple(metrics) == summary_keys(False) else tuple(metrics)
 
 
-def prepare(plan: RunPlan, block: int = build.BLOCK, load=build.compiled, maps: bool = True):
+def prepare(plan: RunPlan, block: int | None = None, load=build.compiled, maps: bool = True):
     """(the compiled kernel, its arguments, (histories, summary, flags) outputs) of the batch:
     everything but the call itself; the summary has a column per ``streamed_metrics``.
+    ``block``: the lanes of every form's blocks (no result depends on it), or None for each
+    form's own (``form_block``).
     ``maps`` False gives zeros for the exact maps, of their shape: the arguments' types, all a
     compilation needs (``simulate.compile_ahead``), without the matrix exponentials, whose
     own compilation would hold a cold run's first kernels back by seconds."""
@@ -155,13 +157,30 @@ def prepare(plan: RunPlan, block: int = build.BLOCK, load=build.compiled, maps: 
                  pad_sections(plan.sos), plan.static_load, plan.dt, plan.warm_steps)
     kernels = []
     for f, form in enumerate(plan.damper_forms):
-        kernel = build.kernel(type(plan.controller), on_off, form, plan.integrator,
-                              metrics, laws.shape[1], plan.damper_parameters.shape[1], block)
-        lanes = _lanes(plan, f, block)
+        lanes_per_block = form_block(plan, f) if block is None else block
+        kernel = build.kernel(type(plan.controller), on_off, form, plan.integrator, metrics,
+                              laws.shape[1], plan.damper_parameters.shape[1], lanes_per_block)
+        lanes = _lanes(plan, f, lanes_per_block)
         kernels.append((load(kernel, arguments + lanes), lanes))
     if len(kernels) == 1:
         return kernels[0][0], arguments + kernels[0][1], outputs
     return _EachForm(kernels), arguments + kernels[0][1], outputs
+
+
+def form_block(plan: RunPlan, form: int) -> int:
+    """The lanes per block of the damper form ``form`` (its index in ``plan.damper_forms``):
+    ``build.BLOCK``, but for a form whose Runge-Kutta step runs in phases (its force does not
+    vectorise: the hydraulic table's) the largest of ``build.PHASED_BLOCKS`` whose blocks add
+    at most a quarter to the lanes (idle ones included) of blocks of ``build.BLOCK``. A phased
+    step waits between its lane loops for the lanes' table cells; with more lanes per block
+    that wait overlaps more work (the table's kernel, 2,000 cases of one damper: 1.2-1.5x
+    faster with 64 lanes than with 16), where a one-loop step gains nothing from more; a batch
+    whose tables hold few cases each keeps small blocks, which it fills."""
+    if plan.integrator != RK4 or plan.damper_forms[form].force_vectorises:
+        return build.BLOCK
+    lanes = _lanes(plan, form, build.BLOCK)[0].size
+    return next((block for block in build.PHASED_BLOCKS
+                 if _lanes(plan, form, block)[0].size <= 1.25 * lanes), build.BLOCK)
 
 
 def _lanes(plan: RunPlan, form: int, block: int):
@@ -191,10 +210,11 @@ class _EachForm:
             kernel(*arguments[:-2], *lanes)
 
 
-def run(plan: RunPlan, block: int = build.BLOCK):
+def run(plan: RunPlan, block: int | None = None):
     """(histories (n_keep, n, n_samples), summary (n, len(plan.metrics)) over the samples from
     ``plan.warm_steps`` on, flags (n, N_FLAGS) over the whole run) of the batch; ``block``
-    cases advance in lockstep (no result depends on it)."""
+    cases advance in lockstep (None: each form's own, ``form_block``; no result depends on
+    it)."""
     kernel, arguments, (histories, summary, flags) = prepare(plan, block)
     kernel(*arguments)
     columns = [streamed_metrics(plan.metrics).index(key) for key in plan.metrics]
