@@ -106,7 +106,7 @@ class _TableWithoutCells(sa.dampers.Hydraulic):
 def test_the_gathered_table_cells_give_the_bits_of_the_lookups():
     # one damper table, the lanes differing by their roads: full blocks, in two groups of
     # lanes; blocks of 6 leave groups of 3 (a cell copied a number at a time), of 12 one group
-    # of four lanes and two more, of 64 (the phased step's largest) eight groups of four
+    # of four lanes and two more, of 64 (the phased step's largest) two groups of 32 lanes
     road = sa.roads.Chirp(end_frequency=8.0, sweep_rate=5.0, amplitude=np.linspace(0.01, 0.05, N))
     fields = dict(time_constant=np.where(np.arange(N) < 9, 0.0, 0.005))
     for summary, blocks in ((None, (16, 6)), (["body_acceleration_rms"], (12, 64))):
@@ -119,6 +119,20 @@ def test_the_gathered_table_cells_give_the_bits_of_the_lookups():
         for block in blocks:
             for a, b in zip(reference, fast.run(cells, block=block)):
                 np.testing.assert_array_equal(a, b)
+
+
+class _OwnTableForce(sa.dampers.Hydraulic):
+    """A force of its own on the table's terms: the inherited cell laws are not its force."""
+
+    force_of_terms_law = sa.dampers.Hydraulic.force_of_terms_law
+    force_law = sa.dampers.Hydraulic.force_law
+
+
+def test_the_kernel_gathers_cells_only_for_the_cell_laws_of_the_force():
+    assert build.reads_cells(sa.dampers.Hydraulic)
+    for damper in (_OwnTableForce, _TableWithoutCells, sa.dampers.NearLaminarHydraulic,
+                   sa.dampers.TwoState, _ForceInItsOwnLoops):
+        assert not build.reads_cells(damper) and build.cell_width(damper) == 0
 
 
 def test_a_phased_step_takes_larger_blocks_where_its_tables_fill_them():

@@ -287,6 +287,8 @@ def _lookups_and_cell_lookups(cells, speed_scale, velocity, opening):
         column, weight = h.table_opening_terms(cells, opening[n])
         whole[n] = h.table_coefficient_of_terms(cells, speed_scale, velocity[n], column, weight)
         place = int(h.table_cell_place(cells, speed_scale, velocity[n], column))
+        if not (0 <= place <= cells.size - 4 and place % 4 == 0):
+            raise IndexError("a cell's place outside the table")
         flat = cells.ravel()
         cell = (flat[place], flat[place + 1], flat[place + 2], flat[place + 3])
         halves[n] = h.table_coefficient_of_cell(cells, speed_scale, velocity[n], weight, cell)
@@ -307,6 +309,11 @@ def test_a_lookup_split_at_its_cell_gives_the_lookups_bits():
                                               opening)
     np.testing.assert_array_equal(halves, whole)
     assert np.ptp(whole) > 0
+    # a diverged run's NaN or infinite speed and NaN opening still read a cell of the table
+    bad = np.array([np.nan, np.inf, -np.inf, 0.5])
+    whole, halves = _lookups_and_cell_lookups(cells, cells.shape[0] / max_speed, bad,
+                                              np.array([0.5, np.nan, 0.5, np.nan]))
+    np.testing.assert_array_equal(halves, whole)
 
 
 def _series_forces(velocity, opening, critical, leakage=0.0):

@@ -274,14 +274,14 @@ def scaled_table_coefficient(cells, speed_scale, speed, opening):
 def table_opening_terms(cells, opening):
     """(column, t): the first column [-] of the ``table_cells`` cell at or below the
     ``opening``'s place on the sqrt k axis, a whole number as a float, and the weight t in
-    [0, 1] of the next opening [-]; the opening [-] clamped to [0, 1]. The part of the lookup
+    [0, 1] of the next opening [-]; the opening [-] clamped to [0, 1] (a NaN one to 0). The part of the lookup
     that depends on the opening alone (its square root): a kernel computes it once per opening
     state of a step, in vector code (inlined, with its caller's fast-math flags)."""
     openings = cells.shape[1] // CELL_WIDTH + 1
     # the product rounded on its own, as a multiply-add of +0 (which LLVM keeps without the
     # no-signed-zeros flag): a caller's ``contract`` cannot fuse it into ``u - j``, so every
     # compilation gives the weight of the lookup's own arithmetic
-    u = _fused_multiply_add(math.sqrt(min(max(opening, 0.0), 1.0)), openings - 1.0, 0.0)
+    u = _fused_multiply_add(math.sqrt(min(max(0.0, opening), 1.0)), openings - 1.0, 0.0)
     j = min(int(u), openings - 2)
     return float(CELL_WIDTH * j), u - j
 
@@ -290,8 +290,9 @@ def table_opening_terms(cells, opening):
 def _table_speed_row(rows, speed_scale, speed):
     """(i, s): the row [-] of the ``rows`` speed rows of ``table_cells`` at or below the
     ``speed`` [m/s] (its sign ignored, scaled by ``speed_scale`` [s/m], clamped to the table)
-    and its fraction s in [0, 1] to the next speed [-]."""
-    s = min(abs(speed) * speed_scale, float(rows))
+    and its fraction s in [0, 1] to the next speed [-]. A NaN speed (a diverged run) gives
+    the first row (numba's ``max(0.0, nan)`` is 0.0), so that no index leaves the table."""
+    s = min(max(0.0, abs(speed) * speed_scale), float(rows))
     i = min(int(s), rows - 1)
     return i, s - i
 

@@ -204,7 +204,32 @@ def _terms_lines(damper_class):
     and how many."""
     return [f"N_TERMS = {term_count(damper_class)}",
             f"DAMPER_HAS_TERMS = {damper_class.terms_law is not None}",
-            f"CELL_WIDTH = {int(damper_class.cell_width)}"]
+            f"CELL_WIDTH = {cell_width(damper_class)}"]
+
+
+def _defining_class(damper_class, name):
+    """The class of ``damper_class``'s method resolution order that defines ``name``."""
+    return next(cls for cls in damper_class.__mro__ if name in vars(cls))
+
+
+def reads_cells(damper_class) -> bool:
+    """Whether the quarter car's Runge-Kutta kernel gathers the damper's table cells
+    (``Damper.cell_width``): a force that does not vectorise, with terms and cell laws, and
+    cell laws no older than its force: a subclass that gives a force law or terms of its own
+    and inherits the cell laws runs its own force, the cells' place and blend being its
+    parent's (the force then runs in a lane loop of its own, as a force without cells)."""
+    if (damper_class.force_vectorises or damper_class.cell_width <= 0
+            or damper_class.terms_law is None or damper_class.cell_place_law is None
+            or damper_class.force_of_cell_law is None):
+        return False
+    cells = _defining_class(damper_class, "force_of_cell_law")
+    return all(issubclass(cells, _defining_class(damper_class, name))
+               for name in ("force_law", "terms_law", "force_of_terms_law", "cell_place_law"))
+
+
+def cell_width(damper_class) -> int:
+    """The numbers per table cell the kernel gathers for the damper (0: none)."""
+    return int(damper_class.cell_width) if reads_cells(damper_class) else 0
 
 
 def term_count(damper_class) -> int:
@@ -318,7 +343,7 @@ def source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block=BL
         "header": header, "law_tuple": _tuple_lines("R_P", n_p),
         "damper_tuple": _tuple_lines("R_Q", n_q),
         "terms_tuple": _tuple_lines("row", term_count(damper_class)),
-        "cell_tuple": _tuple_lines("R_K_CELL", int(damper_class.cell_width)),
+        "cell_tuple": _tuple_lines("R_K_CELL", cell_width(damper_class)),
         "signals": _signal_lines(),
         "accumulate": accumulate, "finish": finish})
 

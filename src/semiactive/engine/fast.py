@@ -169,14 +169,15 @@ def prepare(plan: RunPlan, block: int | None = None, load=build.compiled, maps: 
 
 def form_block(plan: RunPlan, form: int) -> int:
     """The lanes per block of the damper form ``form`` (its index in ``plan.damper_forms``):
-    ``build.BLOCK``, but for a form whose Runge-Kutta step runs in phases (its force does not
-    vectorise: the hydraulic table's) the largest of ``build.PHASED_BLOCKS`` whose blocks add
-    at most a quarter to the lanes (idle ones included) of blocks of ``build.BLOCK``. A phased
-    step waits between its lane loops for the lanes' table cells; with more lanes per block
-    that wait overlaps more work (the table's kernel, 2,000 cases of one damper: 1.2-1.5x
-    faster with 64 lanes than with 16), where a one-loop step gains nothing from more; a batch
-    whose tables hold few cases each keeps small blocks, which it fills."""
-    if plan.integrator != RK4 or plan.damper_forms[form].force_vectorises:
+    ``build.BLOCK``, but for a form whose Runge-Kutta step gathers table cells between its
+    lane loops (``build.reads_cells``: the hydraulic table's) the first of
+    ``build.PHASED_BLOCKS`` (largest first) whose blocks add at most a quarter to the lanes
+    (idle ones included) of blocks of ``build.BLOCK``. That step waits between its lane loops
+    for the lanes' cells; with more lanes per block the wait overlaps more work (the table's
+    kernel, 2,000 cases of one damper: 1.2-1.5x faster with 64 lanes than with 16), where a
+    one-loop step gains nothing from more; a batch whose tables hold few cases each keeps
+    small blocks, which it fills."""
+    if plan.integrator != RK4 or not build.reads_cells(plan.damper_forms[form]):
         return build.BLOCK
     lanes = _lanes(plan, form, build.BLOCK)[0].size
     return next((block for block in build.PHASED_BLOCKS

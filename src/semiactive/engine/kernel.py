@@ -85,13 +85,11 @@ def gather_cells(typing_context, workspace, place_row, cell_row, table, first_la
     workspace : 2-D C-contiguous float array (rows, lanes of the block); table : 2-D
     C-contiguous float array; the places are whole numbers as floats, within the table.
     Where ``width`` is 4 (``hydraulics.CELL_WIDTH``), four lanes at a time: each lane's cell
-    one vector load, the four transposed by shuffles into one vector store per row, so that
-    the lane loop after reads whole vectors from its rows. A scalar copy per number (the
-    lanes' lookups in a lane loop of their own, or in the lane loop itself) cost as much as
-    the rest of the hydraulic table's step; a vector load of numbers written by scalar stores
-    also waits for them to reach the cache, where a vector store's are forwarded
-    (docs/engine.md, "Speed"). Other widths and the lanes past the last group of four are
-    copied one number at a time."""
+    one vector load, the four transposed by shuffles into one vector store per row, where a
+    copy number by number takes a scalar store each (the lanes' lookups in a scalar lane loop
+    of their own had cost as much as the rest of the hydraulic table's step;
+    docs/engine.md, "Blocks, lanes"). Other widths and the lanes past the last group of four
+    are copied one number at a time."""
     literal = (first_lane, lanes, width)
     if not (all(isinstance(value, types.IntegerLiteral) for value in literal)
             and all(isinstance(array, types.Array) and array.ndim == 2 and array.layout == "C"
