@@ -274,9 +274,10 @@ def scaled_table_coefficient(cells, speed_scale, speed, opening):
 def table_opening_terms(cells, opening):
     """(column, t): the first column [-] of the ``table_cells`` cell at or below the
     ``opening``'s place on the sqrt k axis, a whole number as a float, and the weight t in
-    [0, 1] of the next opening [-]; the opening [-] clamped to [0, 1] (a NaN one to 0). The part of the lookup
-    that depends on the opening alone (its square root): a kernel computes it once per opening
-    state of a step, in vector code (inlined, with its caller's fast-math flags)."""
+    [0, 1] of the next opening [-]; the opening [-] clamped to [0, 1] (a NaN one to 0). The
+    part of the lookup that depends on the opening alone (its square root): a kernel computes
+    it once per opening state of a step, in vector code (inlined, with its caller's fast-math
+    flags)."""
     openings = cells.shape[1] // CELL_WIDTH + 1
     # the product rounded on its own, as a multiply-add of +0 (which LLVM keeps without the
     # no-signed-zeros flag): a caller's ``contract`` cannot fuse it into ``u - j``, so every

@@ -468,7 +468,8 @@ def _rk4_lane(WS, l, table, first, unlimited, law_in_loop, delayed, kept_terms, 
 def _phase_sample(WS, first_lane, lanes, table, first, unlimited, law_in_loop, delayed):
     """The phased step's first lane loop, over ``lanes`` lanes from ``first_lane`` on: the law
     and the actuator at the sample, at mid-step and at the end, and their terms, in vector
-    code; the first stage's state (the step's start) and its cell place."""
+    code; the first stage's state (the step's start), its cell place and its inputs
+    (``_stage_inputs``)."""
     for l in range(first_lane, first_lane + lanes):
         target, actuator = _actuate(WS, l, table, first, unlimited, law_in_loop, delayed)
         middle, end = _lagged(target, actuator, WS[R_DECAY_HALF, l])
@@ -480,12 +481,13 @@ def _phase_sample(WS, first_lane, lanes, table, first, unlimited, law_in_loop, d
         for j in range(4):
             WS[R_K_STATE + j, l] = WS[R_X + j, l]
         _stage_place(WS, l, table, R_K_TERMS)
+    _stage_inputs(WS, table, first_lane, lanes, R_K_TERMS)
 
 
 @numba.njit(inline="always")
 def _phase_first_stage(WS, first_lane, lanes, table, first, delayed, f0, f1, f2, f3, dt):
     """The first stage's accelerations (the sample's: the metrics take them), the road at
-    mid-step, and the second stage's state and cell place."""
+    mid-step, and the second stage's state, cell place and inputs."""
     for l in range(first_lane, first_lane + lanes):
         a1, b1 = _sample(WS, l, table, _stage_force(WS, l, table, R_K_TERMS),
                          WS[R_K_ACTUATOR, l], first, delayed, f0, f1, f2, f3, dt)
@@ -494,19 +496,21 @@ def _phase_first_stage(WS, first_lane, lanes, table, first, delayed, f0, f1, f2,
         WS[R_K_RATES, l], WS[R_K_RATES + 1, l] = a1, b1
         _next_stage(WS, l, 0.5 * dt, a1, b1)
         _stage_place(WS, l, table, R_K_TERMS + N_TERMS)
+    _stage_inputs(WS, table, first_lane, lanes, R_K_TERMS + N_TERMS)
 
 
 @numba.njit(inline="always")
 def _phase_inner_stage(WS, first_lane, lanes, table, rates_row, step, next_terms_row):
     """The second or third stage's accelerations (at mid-step, into rows ``rates_row`` and
-    on) and the next stage's state (the start advanced by ``step`` [s]) and its cell place
-    (with the terms of rows ``next_terms_row`` on)."""
+    on) and the next stage's state (the start advanced by ``step`` [s]), its cell place and
+    its inputs (with the terms of rows ``next_terms_row`` on)."""
     for l in range(first_lane, first_lane + lanes):
         a, b = _stage_rates(WS, l, table, R_K_TERMS + N_TERMS, WS[R_K_ROAD, l],
                             WS[R_K_ROAD + 1, l])
         WS[rates_row, l], WS[rates_row + 1, l] = a, b
         _next_stage(WS, l, step, a, b)
         _stage_place(WS, l, table, next_terms_row)
+    _stage_inputs(WS, table, first_lane, lanes, next_terms_row)
 
 
 @numba.njit(inline="always")
@@ -677,22 +681,14 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
             # lanes' cells gathered (or their forces computed); in two groups of lanes, so that
             # one group's gather overlaps the other's vector code
             _phase_sample(WS, 0, HALF, table, first, unlimited, law_in_loop, delayed)
-            _stage_inputs(WS, table, 0, HALF, R_K_TERMS)
             _phase_sample(WS, HALF, REST, table, first, unlimited, law_in_loop, delayed)
-            _stage_inputs(WS, table, HALF, REST, R_K_TERMS)
             _phase_first_stage(WS, 0, HALF, table, first, delayed, f0, f1, f2, f3, dt)
-            _stage_inputs(WS, table, 0, HALF, R_K_TERMS + N_TERMS)
             _phase_first_stage(WS, HALF, REST, table, first, delayed, f0, f1, f2, f3, dt)
-            _stage_inputs(WS, table, HALF, REST, R_K_TERMS + N_TERMS)
             _phase_inner_stage(WS, 0, HALF, table, R_K_RATES + 2, 0.5 * dt, R_K_TERMS + N_TERMS)
-            _stage_inputs(WS, table, 0, HALF, R_K_TERMS + N_TERMS)
             _phase_inner_stage(WS, HALF, REST, table, R_K_RATES + 2, 0.5 * dt,
                                R_K_TERMS + N_TERMS)
-            _stage_inputs(WS, table, HALF, REST, R_K_TERMS + N_TERMS)
             _phase_inner_stage(WS, 0, HALF, table, R_K_RATES + 4, dt, R_END_TERMS)
-            _stage_inputs(WS, table, 0, HALF, R_END_TERMS)
             _phase_inner_stage(WS, HALF, REST, table, R_K_RATES + 4, dt, R_END_TERMS)
-            _stage_inputs(WS, table, HALF, REST, R_END_TERMS)
             _phase_last_stage(WS, 0, HALF, table, dt)
             _phase_last_stage(WS, HALF, REST, table, dt)
         if delay_steps > 0:  # this step's demand enters the delay line (every slot at first)

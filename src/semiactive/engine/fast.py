@@ -157,10 +157,10 @@ def prepare(plan: RunPlan, block: int | None = None, load=build.compiled, maps: 
                  pad_sections(plan.sos), plan.static_load, plan.dt, plan.warm_steps)
     kernels = []
     for f, form in enumerate(plan.damper_forms):
-        lanes_per_block = form_block(plan, f) if block is None else block
+        lanes_per_block, lanes = (_form_lanes(plan, f) if block is None
+                                  else (block, _lanes(plan, f, block)))
         kernel = build.kernel(type(plan.controller), on_off, form, plan.integrator, metrics,
                               laws.shape[1], plan.damper_parameters.shape[1], lanes_per_block)
-        lanes = _lanes(plan, f, lanes_per_block)
         kernels.append((load(kernel, arguments + lanes), lanes))
     if len(kernels) == 1:
         return kernels[0][0], arguments + kernels[0][1], outputs
@@ -177,11 +177,19 @@ def form_block(plan: RunPlan, form: int) -> int:
     kernel, 2,000 cases of one damper: 1.2-1.5x faster with 64 lanes than with 16), where a
     one-loop step gains nothing from more; a batch whose tables hold few cases each keeps
     small blocks, which it fills."""
+    return _form_lanes(plan, form)[0]
+
+
+def _form_lanes(plan: RunPlan, form: int):
+    """(``form_block``, the form's ``_lanes`` in blocks of that size)."""
+    lanes = _lanes(plan, form, build.BLOCK)
     if plan.integrator != RK4 or not build.reads_cells(plan.damper_forms[form]):
-        return build.BLOCK
-    lanes = _lanes(plan, form, build.BLOCK)[0].size
-    return next((block for block in build.PHASED_BLOCKS
-                 if _lanes(plan, form, block)[0].size <= 1.25 * lanes), build.BLOCK)
+        return build.BLOCK, lanes
+    for block in build.PHASED_BLOCKS:
+        larger = _lanes(plan, form, block)
+        if larger[0].size <= 1.25 * lanes[0].size:
+            return block, larger
+    return build.BLOCK, lanes
 
 
 def _lanes(plan: RunPlan, form: int, block: int):
