@@ -180,6 +180,21 @@ def test_the_kept_opening_terms_give_the_bits_of_the_force_law_at_every_stage():
             np.testing.assert_array_equal(a, b)
 
 
+def test_the_workspace_rows_are_an_odd_count_of_whole_cache_lines():
+    """Each workspace row holds the block's lanes in the fewest whole cache lines of an odd
+    count (rows come back to one place in 4096 bytes every 64 rows), and a block's kernel
+    is generated with that row length."""
+    for block in range(1, 130):
+        lanes = build.workspace_lanes(block)
+        lines = lanes // build.CACHE_LINE
+        assert lanes % build.CACHE_LINE == 0 and lines % 2 == 1 and lanes >= block
+        assert lanes - 2 * build.CACHE_LINE < block  # no odd count of lines fewer holds it
+    assert [build.workspace_lanes(block) for block in (6, 8, 16, 32, 64)] == [8, 8, 24, 40, 72]
+    source = build.source(build.law_family(sa.control.SignSwitching, True), True,
+                          sa.dampers.TwoState, 0, ("body_acceleration_rms",), 3, 2, block=32)
+    assert "WS_LANES = 40" in source.splitlines()
+
+
 def test_dampers_whose_laws_read_no_table_fill_their_blocks():
     """Near-laminar dampers that differ (a table each, which their laws do not read) run in
     full blocks, not a case per block, and each case gets what it gets alone."""

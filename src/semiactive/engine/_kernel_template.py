@@ -79,6 +79,7 @@ INTEGRATOR = EXACT
 N_TERMS = 1
 DAMPER_HAS_TERMS = False
 CELL_WIDTH = 0
+WS_LANES = 24
 BLOCK = 16
 CHUNK = 32
 N_ACCUMULATORS = 1
@@ -570,7 +571,8 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
     table = tables[table_of_case[case[0]]]  # the block's table, where its laws read one
     n_p = law_parameters.shape[1]
     n_q = damper_parameters.shape[1]
-    WS = np.zeros((ROWS, BLOCK))  # every per-lane value in one array: rows are named below
+    WS = np.zeros((ROWS, WS_LANES))  # every per-lane value in one array (rows named above,
+    # the lanes past BLOCK padding: build.workspace_lanes)
     ring = np.zeros((delay_steps + 1, BLOCK))
     estimators = np.zeros((BLOCK, N_ESTIMATOR))
     ZB = np.empty((CHUNK + 1, BLOCK))
@@ -613,13 +615,19 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
     lagged = True  # every lane's actuator lags: each step starts where the last one ended
     for l in range(BLOCK):
         lagged = lagged and WS[R_TAU, l] > 0.0
+    # the short lane loops that copy numbers into rows the step's lane loops read run to
+    # ``n_lanes``, BLOCK as a number the compiler does not know: with BLOCK it unrolls them
+    # into one scalar store per lane, and a vector load of such a row then waits for the
+    # stores to reach the cache (the seed's kernel with the RMS only ran 1.15-1.35x slower,
+    # per-case roads 1.1-1.4x)
+    n_lanes = case.shape[0]
     countdown = 0
     t = CHUNK
     for k in range(n_samples):
         if one_road:  # this step's road, where the lane loops below read it
             r, k1 = lane_road[0], min(k + 1, n_samples - 1)
             z0, v0, z1, v1 = road_z[r, k], road_v[r, k], road_z[r, k1], road_v[r, k1]
-            for l in range(BLOCK):
+            for l in range(n_lanes):
                 WS[R_Z, l], WS[R_VZ, l], WS[R_Z1, l], WS[R_V1, l] = z0, v0, z1, v1
         else:
             if t == CHUNK:  # the next CHUNK steps of every lane's road, and one more sample
@@ -629,7 +637,7 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                         ZB[s, l] = road_z[lane_road[l], ks]
                         VB[s, l] = road_v[lane_road[l], ks]
                 t = 0
-            for l in range(BLOCK):
+            for l in range(n_lanes):
                 WS[R_Z, l], WS[R_VZ, l] = ZB[t, l], VB[t, l]
                 WS[R_Z1, l], WS[R_V1, l] = ZB[t + 1, l], VB[t + 1, l]
             t += 1
@@ -651,7 +659,7 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                                                  k, unlimited))
         if delay_steps > 0 and not first:  # the demand acting now: HELD delay_steps steps ago
             slot = (k + 1) % (delay_steps + 1)
-            for l in range(BLOCK):  # lane loops, not slices: a slice assignment's shape
+            for l in range(n_lanes):  # lane loops, not slices: a slice assignment's shape
                 WS[R_DEMAND, l] = ring[slot, l]  # check cost about 1.4 s of compilation each
         delayed = delay_steps > 0 and not first
         if n_keep > 0:
@@ -694,7 +702,7 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
         if delay_steps > 0:  # this step's demand enters the delay line (every slot at first)
             slot = k % (delay_steps + 1)
             for s in range(0 if first else slot, delay_steps + 1 if first else slot + 1):
-                for l in range(BLOCK):
+                for l in range(n_lanes):
                     ring[s, l] = WS[R_HELD, l]
     for l in range(BLOCK):
         i = case[l]

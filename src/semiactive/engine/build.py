@@ -255,6 +255,23 @@ PHASED_BLOCKS = (64, 32)
 """Larger blocks for a Runge-Kutta step in phases, tried in this order (``fast.form_block``)."""
 CHUNK = 32
 """Road samples per lane copied at a time into the block's L1-resident road buffer."""
+CACHE_LINE = 8
+"""Float64 numbers in a cache line (64 bytes)."""
+
+
+def workspace_lanes(block) -> int:
+    """The numbers in each row of a kernel's workspace for a block of ``block`` lanes [-]:
+    ``block`` rounded up to whole cache lines, and to an odd count of them, so that rows come
+    back to the same place within 4096 bytes only every 64 rows, not every 32 (rows of 16
+    numbers) or 8 (64). A load whose address agrees in its low 12 bits with that of a store
+    still in flight may wait for that store as if it read it (4K aliasing); the rows a step
+    stores (the state, the filter, the accumulators) then share their place with fewer of
+    the rows it loads (the maps). Against rows of ``block`` numbers, in alternating processes,
+    the seed's kernel ran 1.03-1.05x faster with the RMS only and 1.0-1.3x with the default
+    summary (docs/speed_log.md, thirteenth session). A row is longer than ``block`` only as
+    padding: no lane loop reads past ``block``."""
+    lines = -(-block // CACHE_LINE)
+    return CACHE_LINE * (lines if lines % 2 else lines + 1)
 
 
 def reads_acceleration(law_class) -> bool:
@@ -337,8 +354,8 @@ def source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block=BL
     name)."""
     metric_header, accumulate, finish = _metric_lines(metrics)
     header = _common_header(family, on_off, damper_class, key, [
-        f"INTEGRATOR = {int(integrator)}", *_terms_lines(damper_class)], block, n_p, n_q,
-        metric_header)
+        f"INTEGRATOR = {int(integrator)}", *_terms_lines(damper_class),
+        f"WS_LANES = {workspace_lanes(block)}"], block, n_p, n_q, metric_header)
     return _generate(_TEMPLATE, {
         "header": header, "law_tuple": _tuple_lines("R_P", n_p),
         "damper_tuple": _tuple_lines("R_Q", n_q),
