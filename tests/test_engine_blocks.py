@@ -195,6 +195,24 @@ def test_the_workspace_rows_are_an_odd_count_of_whole_cache_lines():
     assert "WS_LANES = 40" in source.splitlines()
 
 
+def test_the_exact_maps_shared_among_threads_are_those_of_one_case_at_a_time():
+    """The exact maps of many cases, computed in parts on two threads, are the bits of each
+    case's maps alone, across the parts' edges."""
+    from semiactive.engine.linear import exact_step_matrices
+    n = 2500  # three parts of 1024 cases
+    masses, damping = np.linspace(300.0, 400.0, n), np.linspace(22.0, 3000.0, n)
+    threads = numba.get_num_threads()
+    numba.set_num_threads(2)
+    try:
+        phi, gain = exact_step_matrices(masses, 30.0, 35373.0, 250000.0, 50.0, damping, 1e-3)
+    finally:
+        numba.set_num_threads(threads)
+    for i in (0, 1023, 1024, 2047, 2048, n - 1):
+        alone = exact_step_matrices(masses[i], 30.0, 35373.0, 250000.0, 50.0, damping[i], 1e-3)
+        np.testing.assert_array_equal(phi[i], alone[0])
+        np.testing.assert_array_equal(gain[i], alone[1])
+
+
 def test_dampers_whose_laws_read_no_table_fill_their_blocks():
     """Near-laminar dampers that differ (a table each, which their laws do not read) run in
     full blocks, not a case per block, and each case gets what it gets alone."""

@@ -355,7 +355,8 @@ def source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block=BL
     metric_header, accumulate, finish = _metric_lines(metrics)
     header = _common_header(family, on_off, damper_class, key, [
         f"INTEGRATOR = {int(integrator)}", *_terms_lines(damper_class),
-        f"WS_LANES = {workspace_lanes(block)}"], block, n_p, n_q, metric_header)
+        f"WS_LANES = {workspace_lanes(block)}", f"CACHE_LINE = {CACHE_LINE}"], block, n_p, n_q,
+        metric_header)
     return _generate(_TEMPLATE, {
         "header": header, "law_tuple": _tuple_lines("R_P", n_p),
         "damper_tuple": _tuple_lines("R_Q", n_q),
@@ -424,11 +425,11 @@ class BatchKernel:
     """A generated kernel module's compiled ``run_block`` (one block of ``block`` cases, the
     GIL released) run over every block of a batch: ``kernel(*arguments)`` takes
     ``run_block``'s arguments without the block index. ``numba.get_num_threads()`` threads
-    (set by ``numba.set_num_threads`` or ``NUMBA_NUM_THREADS``) share the blocks, each taking
-    the next block no thread has taken, so that a thread slowed by other load takes fewer
-    (a fixed share per thread left the other idle for up to a quarter of a run); each block
-    writes only its own cases' outputs, so no result depends on the number of threads or on
-    which thread ran a block.
+    (set by ``numba.set_num_threads`` or ``NUMBA_NUM_THREADS``) share the blocks
+    (``share_among_threads``: each takes the next block no thread has taken, where a fixed
+    share per thread left the other idle for up to a quarter of a run); each block writes
+    only its own cases' outputs, so no result depends on the number of threads or on which
+    thread ran a block.
 
     A thread pool instead of a ``prange`` loop: the parallel loop's own compilation cost
     about a third of each kernel's, and it ran no faster (docs/speed_log.md)."""
@@ -438,20 +439,7 @@ class BatchKernel:
 
     def __call__(self, *arguments):
         n_blocks = arguments[-2].shape[0] // self.block  # ``lane_case``, whole blocks
-        threads = max(1, min(numba.get_num_threads(), n_blocks))
-        queue = iter(range(n_blocks))  # its ``next`` hands each block to one thread (the GIL)
-        others = [_thread_pool().submit(self._run, queue, arguments)
-                  for _ in range(threads - 1)]
-        try:
-            self._run(queue, arguments)
-        finally:
-            concurrent.futures.wait(others)  # no thread left writing into the outputs
-        for future in others:
-            future.result()  # raises a thread's error
-
-    def _run(self, blocks, arguments):
-        for b in blocks:
-            self.run_block(b, *arguments)
+        share_among_threads(lambda b: self.run_block(b, *arguments), n_blocks)
 
     def signature(self, arguments):
         """The numba signature of ``run_block`` for the batch's ``arguments``."""
@@ -461,6 +449,27 @@ class BatchKernel:
     def module(self):
         """The generated module of this kernel."""
         return sys.modules[self.run_block.py_func.__module__]
+
+
+def share_among_threads(work, count):
+    """Call ``work(i)`` for i = 0 .. count - 1 on ``numba.get_num_threads()`` threads (the
+    calling one and the pool's), each taking the next ``i`` no thread has taken, so that a
+    thread slowed by other load takes fewer; it returns when every call has, and raises the
+    first error a call raised. ``work`` must release the GIL to run beside the others (a
+    ``nogil`` numba function) and write only outputs of its own ``i``."""
+    threads = max(1, min(numba.get_num_threads(), count))
+    queue = iter(range(count))  # its ``next`` hands each ``i`` to one thread (the GIL)
+
+    def run():
+        for i in queue:
+            work(i)
+    others = [_thread_pool().submit(run) for _ in range(threads - 1)]
+    try:
+        run()
+    finally:
+        concurrent.futures.wait(others)  # no thread left writing into the outputs
+    for future in others:
+        future.result()  # raises a thread's error
 
 
 @functools.lru_cache(maxsize=1)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import llvmlite.ir
 import numba
 import numpy as np
-from numba.core import types
+from numba.core import cgutils, types
 from numba.extending import intrinsic
 
 EXACT = 0
@@ -69,6 +69,32 @@ def running_max(typing_context, value, term):
         return builder.call(maxnum, [context.cast(builder, a, t, types.float64) for a, t in
                                      zip(arguments, signature.args)])
     return types.float64(value, term), codegen
+
+
+@intrinsic
+def prefetch(typing_context, array, row, column):
+    """Ask the core to bring the cache line of ``array[row, column]`` (a 2-D C-contiguous
+    float array; the indices within it) into its caches ahead of a read: LLVM's ``prefetch``,
+    which neither faults nor returns anything. The kernels prefetch the per-case roads' next
+    samples a chunk ahead of the copy that reads them (``_kernel_template``)."""
+    if not (isinstance(array, types.Array) and array.ndim == 2 and array.layout == "C"
+            and isinstance(row, types.Integer) and isinstance(column, types.Integer)):
+        return None
+
+    def codegen(context, builder, signature, arguments):
+        ir = llvmlite.ir
+        values = context.make_array(signature.args[0])(context, builder, arguments[0])
+        row, column = (context.cast(builder, arguments[k], signature.args[k], types.intp)
+                       for k in (1, 2))
+        place = builder.add(builder.mul(row, builder.extract_value(values.shape, 1)), column)
+        byte, i32 = ir.IntType(8).as_pointer(), ir.IntType(32)
+        function = cgutils.get_or_insert_function(
+            builder.module, ir.FunctionType(ir.VoidType(), [byte, i32, i32, i32]),
+            "llvm.prefetch.p0")
+        builder.call(function, [builder.bitcast(builder.gep(values.data, [place]), byte),
+                                ir.Constant(i32, 0), ir.Constant(i32, 3), ir.Constant(i32, 1)])
+        return context.get_dummy_value()
+    return types.void(array, row, column), codegen
 
 
 _GATHER_GROUP = 4  # lanes whose cells one group of vector loads and shuffles moves

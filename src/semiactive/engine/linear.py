@@ -12,6 +12,8 @@ import math
 import numba
 import numpy as np
 
+from .build import share_among_threads
+
 
 def state_matrices(m1, m2, k1, k2, c2, c):
     """A(c) [1/s, 1/s^2] and b [1/kg] of the quarter car for arrays of parameters.
@@ -71,9 +73,14 @@ def exact_step_matrices(m1, m2, k1, k2, c2, c, dt):
     body_rate, wheel_rate = similarity_rates(m1, m2, k1, k2)
     scales = np.stack([np.ones(shape), body_rate, np.ones(shape), wheel_rate, m2 * wheel_rate],
                       axis=-1)
-    phi, moments = _van_loan_top_rows(np.ascontiguousarray(a.reshape(-1, 4, 4)),
-                                      np.ascontiguousarray(b.reshape(-1, 4)),
-                                      np.ascontiguousarray(scales.reshape(-1, 5)), float(dt))
+    a = np.ascontiguousarray(a.reshape(-1, 4, 4))
+    b = np.ascontiguousarray(b.reshape(-1, 4))
+    scales = np.ascontiguousarray(scales.reshape(-1, 5))
+    n = a.shape[0]
+    phi, moments = np.empty((n, 4, 4)), np.empty((n, 4, 4))
+    share_among_threads(lambda part: _van_loan_top_rows(
+        a, b, scales, float(dt), phi, moments, part * _CASES_PER_PART,
+        min(n, (part + 1) * _CASES_PER_PART)), -(-n // _CASES_PER_PART))
     gain = moments.reshape(shape + (4, 4)) @ hermite_input_weights(k2, c2, dt)
     return phi.reshape(shape + (4, 4)), gain
 
@@ -106,17 +113,19 @@ def eigenvalue_bound(m1, m2, k1, k2, c2, c):
     return np.maximum(body_row, wheel_row)
 
 
+_CASES_PER_PART = 1024
+"""Cases of one call of ``_van_loan_top_rows`` among those the threads share [-]."""
 _TAYLOR_DEGREE = 12
 """Degree of the Taylor polynomial of the exponential: after scaling to a norm of at most
 ``_SCALED_NORM``, its remainder is below 0.25^13 / 13! e^0.25 = 3.1e-18 of the result's scale."""
 _SCALED_NORM = 0.25
 
 
-@numba.njit(cache=True)
-def _van_loan_top_rows(a, b, scales, dt):
-    """(Phi, M): for each case i, Phi = exp(A dt) [-] and the moments M[:, j] =
-    int_0^dt e^{A (dt - s)} b s^j ds (j = 0..3) [units of b times s^(j + 1)] of A = a[i]
-    (4 x 4) and b = b[i] (4).
+@numba.njit(cache=True, nogil=True)
+def _van_loan_top_rows(a, b, scales, dt, phi, moments, first, last):
+    """Into phi[i] and moments[i], for each case i from ``first`` to ``last - 1``: Phi =
+    exp(A dt) [-] and the moments M[:, j] = int_0^dt e^{A (dt - s)} b s^j ds (j = 0..3) [units
+    of b times s^(j + 1)] of A = a[i] (4 x 4) and b = b[i] (4).
 
     Both are the top four rows of the Van Loan exponential exp(X) of the 8 x 8 block X =
     [[A, B], [0, N]] dt, B = b e_0^T and N the 4 x 4 shift (exp(N dt) carries dt^j / j!), whose
@@ -127,14 +136,11 @@ def _van_loan_top_rows(a, b, scales, dt):
     millisecond step, no squaring where an unscaled X needs about seven. Then scaling and
     squaring with a Taylor polynomial of degree ``_TAYLOR_DEGREE`` in Horner form. The tests
     check it against scipy.linalg.expm of the whole block."""
-    n = a.shape[0]
-    phi = np.empty((n, 4, 4))
-    moments = np.empty((n, 4, 4))
     y11, r11, r12, r22 = np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
     t11, t12, t22 = np.empty((4, 4)), np.empty((4, 4)), np.empty((4, 4))
     y12 = np.empty(4)  # X12's one column that is not zero
     unit = np.ones(5)
-    for i in range(n):
+    for i in range(first, last):
         # the similarity where it lowers the norm; none where it would raise it (damping
         # rates far above the natural ones, which it leaves out)
         unit_norm, car_norm = (_scaled_norm(a[i], b[i], unit, dt),
@@ -166,7 +172,6 @@ def _van_loan_top_rows(a, b, scales, dt):
                 phi[i, r, col] = r11[r, col] * d[r] / d[col]
                 moments[i, r, col] = r12[r, col] * d[r] / input_scale * factorial
             factorial *= col + 1.0
-    return phi, moments
 
 
 @numba.njit(cache=True)
