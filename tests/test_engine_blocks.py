@@ -213,6 +213,25 @@ def test_the_exact_maps_shared_among_threads_are_those_of_one_case_at_a_time():
         np.testing.assert_array_equal(gain[i], alone[1])
 
 
+@pytest.mark.parametrize("lanes", [16, 6, 3])
+def test_copy_across_moves_four_samples_of_each_lanes_own_row(lanes):
+    """The per-case roads' buffer fill: four samples of each lane's row of the roads into
+    four buffer rows, in groups of four lanes and one by one past them; nothing else moved."""
+    from semiactive.engine.kernel import copy_across
+
+    @numba.njit
+    def copy(destination, source, rows, column):
+        copy_across(destination, 2, source, rows, column, lanes)
+
+    source = np.random.default_rng(3).normal(size=(9, 40))
+    rows = np.array([8, 0, 3, 3, 5, 1, 7, 2, 6, 4, 0, 8, 2, 5, 1, 7])[:lanes]
+    destination = np.full((8, 16), np.nan)
+    copy(destination, source, rows, 33)
+    expected = np.full((8, 16), np.nan)
+    expected[2:6, :lanes] = source[rows][:, 33:37].T
+    np.testing.assert_array_equal(destination, expected)
+
+
 def test_dampers_whose_laws_read_no_table_fill_their_blocks():
     """Near-laminar dampers that differ (a table each, which their laws do not read) run in
     full blocks, not a case per block, and each case gets what it gets alone."""

@@ -57,7 +57,8 @@ import numpy as np
 from semiactive.control.base import on_off_demand, rate_limited
 from semiactive.control.sensing import N_ESTIMATOR, exact_measure, is_exact, measure
 from semiactive.engine.kernel import (EXACT, FLAG_OUT_OF_RANGE, accelerations, biquad,
-                                     gather_cells, hermite, prefetch, running_max)
+                                     copy_across, gather_cells, hermite, prefetch,
+                                     running_max)
 from semiactive.metrics import jerk_sample_kernel as jerk_sample
 
 # <header>
@@ -633,11 +634,19 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                 WS[R_Z, l], WS[R_VZ, l], WS[R_Z1, l], WS[R_V1, l] = z0, v0, z1, v1
         else:
             if t == CHUNK:  # the next CHUNK steps of every lane's road, and one more sample
-                for s in range(CHUNK + 1):
-                    ks = min(k + s, n_samples - 1)
+                if k + CHUNK < n_samples:  # four samples at a time (1.1x), the last alone
+                    for s in range(0, CHUNK, 4):
+                        copy_across(ZB, s, road_z, lane_road, k + s, BLOCK)
+                        copy_across(VB, s, road_v, lane_road, k + s, BLOCK)
                     for l in range(BLOCK):
-                        ZB[s, l] = road_z[lane_road[l], ks]
-                        VB[s, l] = road_v[lane_road[l], ks]
+                        ZB[CHUNK, l] = road_z[lane_road[l], k + CHUNK]
+                        VB[CHUNK, l] = road_v[lane_road[l], k + CHUNK]
+                else:  # the run's last chunk, its samples past the run the last one's
+                    for s in range(CHUNK + 1):
+                        ks = min(k + s, n_samples - 1)
+                        for l in range(BLOCK):
+                            ZB[s, l] = road_z[lane_road[l], ks]
+                            VB[s, l] = road_v[lane_road[l], ks]
                 t = 0
             for l in range(n_lanes):
                 WS[R_Z, l], WS[R_VZ, l] = ZB[t, l], VB[t, l]

@@ -254,7 +254,8 @@ BLOCK = 16
 PHASED_BLOCKS = (64, 32)
 """Larger blocks for a Runge-Kutta step in phases, tried in this order (``fast.form_block``)."""
 CHUNK = 32
-"""Road samples per lane copied at a time into the block's L1-resident road buffer."""
+"""Road samples per lane copied at a time into the block's L1-resident road buffer (a
+multiple of four: ``kernel.copy_across`` fills it four samples at a time)."""
 CACHE_LINE = 8
 """Float64 numbers in a cache line (64 bytes)."""
 

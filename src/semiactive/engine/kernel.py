@@ -141,20 +141,13 @@ def gather_cells(typing_context, workspace, place_row, cell_row, table, first_la
         def vector_at(address):
             return builder.bitcast(address, group.as_pointer())
 
-        def shuffle(a, b, mask):
-            return builder.shuffle_vector(a, b, ir.Constant(ir.VectorType(i32, len(mask)), mask))
-
         lane = first
         while cell_width == _GATHER_GROUP and lane + _GATHER_GROUP <= first + count:
             index = builder.fptoui(builder.load(vector_at(at_row(place, lane)), align=8),
                                    ir.VectorType(i64, _GATHER_GROUP))
             v = [builder.load(vector_at(builder.gep(cells.data, [builder.extract_element(
                 index, ir.Constant(i32, m))])), align=8) for m in range(_GATHER_GROUP)]
-            even_01, odd_01 = shuffle(v[0], v[1], [0, 4, 2, 6]), shuffle(v[0], v[1], [1, 5, 3, 7])
-            even_23, odd_23 = shuffle(v[2], v[3], [0, 4, 2, 6]), shuffle(v[2], v[3], [1, 5, 3, 7])
-            numbers = (shuffle(even_01, even_23, [0, 1, 4, 5]), shuffle(odd_01, odd_23, [0, 1, 4, 5]),
-                       shuffle(even_01, even_23, [2, 3, 6, 7]), shuffle(odd_01, odd_23, [2, 3, 6, 7]))
-            for j, values in enumerate(numbers):  # number j of the four lanes' cells
+            for j, values in enumerate(_transposed(builder, v)):  # number j of the four cells
                 builder.store(values, vector_at(at_row(cell, lane, j)), align=8)
             lane += _GATHER_GROUP
         for lane in range(lane, first + count):
@@ -164,6 +157,71 @@ def gather_cells(typing_context, workspace, place_row, cell_row, table, first_la
                 builder.store(builder.load(number), at_row(cell, lane, j))
         return context.get_dummy_value()
     return types.void(workspace, place_row, cell_row, table, first_lane, lanes, width), codegen
+
+
+def _transposed(builder, vectors):
+    """The four vectors of four numbers whose number m is number j of ``vectors[m]`` (j = 0 to
+    3, in order): a 4 x 4 transpose in eight shuffles."""
+    def shuffle(a, b, mask):
+        mask_type = llvmlite.ir.VectorType(llvmlite.ir.IntType(32), len(mask))
+        return builder.shuffle_vector(a, b, llvmlite.ir.Constant(mask_type, mask))
+    v = vectors
+    even_01, odd_01 = shuffle(v[0], v[1], [0, 4, 2, 6]), shuffle(v[0], v[1], [1, 5, 3, 7])
+    even_23, odd_23 = shuffle(v[2], v[3], [0, 4, 2, 6]), shuffle(v[2], v[3], [1, 5, 3, 7])
+    return (shuffle(even_01, even_23, [0, 1, 4, 5]), shuffle(odd_01, odd_23, [0, 1, 4, 5]),
+            shuffle(even_01, even_23, [2, 3, 6, 7]), shuffle(odd_01, odd_23, [2, 3, 6, 7]))
+
+
+@intrinsic
+def copy_across(typing_context, destination, row, source, rows, column, lanes):
+    """destination[row + j, l] = source[rows[l], column + j] for j = 0 to 3 and each lane l
+    below ``lanes`` (an integer constant): four samples of each lane's own row of ``source``
+    into four rows of the block's buffer, four lanes at a time (one vector load per lane,
+    the shuffles of ``gather_cells``, one vector store per row), the lanes past the last group
+    of four one number at a time; where a copy number by number takes a scalar store each
+    (the per-case roads' buffer). destination, source : 2-D C-contiguous float arrays;
+    rows : 1-D integer array; the columns column to column + 3 within ``source``."""
+    if not (isinstance(lanes, types.IntegerLiteral)
+            and all(isinstance(array, types.Array) and array.ndim == 2 and array.layout == "C"
+                    and array.dtype == types.float64 for array in (destination, source))
+            and isinstance(rows, types.Array) and rows.ndim == 1
+            and isinstance(rows.dtype, types.Integer)):
+        return None
+    count = lanes.literal_value
+
+    def codegen(context, builder, signature, arguments):
+        ir = llvmlite.ir
+        i64 = ir.IntType(64)
+        group = ir.VectorType(ir.DoubleType(), _GATHER_GROUP).as_pointer()
+        target, values, lane_rows = (context.make_array(signature.args[k])(
+            context, builder, arguments[k]) for k in (0, 2, 3))
+        first_row, first_column = (context.cast(builder, arguments[k], signature.args[k],
+                                                types.int64) for k in (1, 4))
+        width, samples = (builder.extract_value(array.shape, 1) for array in (target, values))
+
+        def target_at(lane, j):
+            place = builder.add(builder.mul(builder.add(first_row, ir.Constant(i64, j)), width),
+                                ir.Constant(i64, lane))
+            return builder.gep(target.data, [place])
+
+        def source_at(lane, j=0):
+            lane_row = context.cast(builder, builder.load(builder.gep(
+                lane_rows.data, [ir.Constant(i64, lane)])), signature.args[3].dtype, types.int64)
+            column = builder.add(first_column, ir.Constant(i64, j))
+            return builder.gep(values.data, [builder.add(builder.mul(lane_row, samples), column)])
+
+        lane = 0
+        while lane + _GATHER_GROUP <= count:
+            v = [builder.load(builder.bitcast(source_at(lane + m), group), align=8)
+                 for m in range(_GATHER_GROUP)]
+            for j, numbers in enumerate(_transposed(builder, v)):
+                builder.store(numbers, builder.bitcast(target_at(lane, j), group), align=8)
+            lane += _GATHER_GROUP
+        for lane in range(lane, count):
+            for j in range(_GATHER_GROUP):
+                builder.store(builder.load(source_at(lane, j)), target_at(lane, j))
+        return context.get_dummy_value()
+    return types.void(destination, row, source, rows, column, lanes), codegen
 
 
 def pad_sections(sos):
