@@ -633,20 +633,19 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
             for l in range(n_lanes):
                 WS[R_Z, l], WS[R_VZ, l], WS[R_Z1, l], WS[R_V1, l] = z0, v0, z1, v1
         else:
-            if t == CHUNK:  # the next CHUNK steps of every lane's road, and one more sample
-                if k + CHUNK < n_samples:  # four samples at a time (1.1x), the last alone
-                    for s in range(0, CHUNK, 4):
-                        copy_across(ZB, s, road_z, lane_road, k + s, BLOCK)
-                        copy_across(VB, s, road_v, lane_road, k + s, BLOCK)
+            if t == CHUNK:  # the next CHUNK steps of every lane's road, and one more sample:
+                # four at a time while all four are in the run (1.1x), the rest one by one,
+                # those past the run the last sample
+                s = 0
+                while s + 4 <= CHUNK + 1 and k + s + 4 <= n_samples:
+                    copy_across(ZB, s, road_z, lane_road, k + s, BLOCK)
+                    copy_across(VB, s, road_v, lane_road, k + s, BLOCK)
+                    s += 4
+                for s in range(s, CHUNK + 1):
+                    ks = min(k + s, n_samples - 1)
                     for l in range(BLOCK):
-                        ZB[CHUNK, l] = road_z[lane_road[l], k + CHUNK]
-                        VB[CHUNK, l] = road_v[lane_road[l], k + CHUNK]
-                else:  # the run's last chunk, its samples past the run the last one's
-                    for s in range(CHUNK + 1):
-                        ks = min(k + s, n_samples - 1)
-                        for l in range(BLOCK):
-                            ZB[s, l] = road_z[lane_road[l], ks]
-                            VB[s, l] = road_v[lane_road[l], ks]
+                        ZB[s, l] = road_z[lane_road[l], ks]
+                        VB[s, l] = road_v[lane_road[l], ks]
                 t = 0
             for l in range(n_lanes):
                 WS[R_Z, l], WS[R_VZ, l] = ZB[t, l], VB[t, l]
