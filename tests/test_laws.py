@@ -9,6 +9,7 @@ import warnings
 import numpy as np
 import pytest
 import scipy.linalg
+import threadpoolctl
 
 import semiactive as sa
 from semiactive.control import lqr_design
@@ -104,6 +105,21 @@ def test_clipped_lqr_gains_solve_the_riccati_equation_and_give_the_optimal_cost(
     np.testing.assert_allclose(cost, design.p, rtol=1e-7, atol=1e-9 * np.abs(design.p).max())
     np.testing.assert_allclose(sa.control.ClippedLQR(deflection_weight=2e4, tyre_weight=5e5)
                                .parameters(car), k)
+
+
+def test_the_riccati_solve_runs_blas_on_one_thread(car, monkeypatch):
+    """The solver's threaded BLAS calls on the 4 x 4 problem woke an OpenBLAS worker, which
+    spun for about 0.1 s after the design, beside the batch kernel that ran next (1.3-1.4x
+    slower): the solve runs with every BLAS library numpy and scipy loaded on one thread."""
+    solve, threads = scipy.linalg.solve_continuous_are, []
+
+    def watched(*arguments, **keywords):
+        threads.append([library["num_threads"] for library in threadpoolctl.threadpool_info()
+                        if library["user_api"] == "blas"])
+        return solve(*arguments, **keywords)
+    monkeypatch.setattr(scipy.linalg, "solve_continuous_are", watched)
+    lqr_design(car, 1.0, 1e4, 1e6, 0.0)
+    assert len(threads) == 1 and threads[0] and set(threads[0]) == {1}
 
 
 @pytest.mark.parametrize("weights", [(1.0, 1e4, 1e6, 0.0), (1.0, 1.0, 0.0, 0.0),

@@ -24,12 +24,14 @@ the continuous algebraic Riccati equation A'P + PA - (PB + N) R^-1 (B'P + N') + 
 from __future__ import annotations
 
 import warnings
+import functools
 from dataclasses import dataclass
 from typing import ClassVar
 
 import numba
 import numpy as np
 import scipy.linalg
+import threadpoolctl
 
 from .._validation import check_number, check_shapes
 from ..exceptions import ParameterError
@@ -86,6 +88,13 @@ def _unsound_solution(design: LQRDesign) -> str | None:
     return None
 
 
+@functools.lru_cache(maxsize=1)
+def _blas():
+    """The BLAS libraries numpy and scipy loaded (``threadpoolctl``), found once: limiting them
+    then takes about 0.02 ms, finding them at each solve 1.3 ms."""
+    return threadpoolctl.ThreadpoolController()
+
+
 def lqr_design(car, acceleration_weight, deflection_weight, tyre_weight, force_weight):
     """Solve the LQR problem of the module docstring for one car (scalar fields).
 
@@ -114,8 +123,12 @@ def lqr_design(car, acceleration_weight, deflection_weight, tyre_weight, force_w
         with np.errstate(all="ignore"), warnings.catch_warnings():
             # a failure is reported below, in our own words, from the solution itself
             warnings.simplefilter("ignore", scipy.linalg.LinAlgWarning)
-            p_unit = scipy.linalg.solve_continuous_are(a, b[:, None], q_unit, np.ones((1, 1)),
-                                                       s=n_unit[:, None])
+            # BLAS on one thread: the solver's few threaded calls on this 4 x 4 problem woke
+            # an OpenBLAS worker, which then spins for about 0.1 s waiting for more work, and
+            # the batch kernel that runs next shared the cores with it (1.3-1.4x slower)
+            with _blas().limit(limits=1, user_api="blas"):
+                p_unit = scipy.linalg.solve_continuous_are(a, b[:, None], q_unit,
+                                                           np.ones((1, 1)), s=n_unit[:, None])
     except (ValueError, np.linalg.LinAlgError) as error:
         reason = str(error).split(";")[0]
     else:
