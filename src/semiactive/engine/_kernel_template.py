@@ -686,14 +686,19 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                 actuator = _actuate(WS, l, table, first, unlimited, law_in_loop, delayed)[1]
                 fd = damper_force(WS[R_VX, l] - WS[R_VY, l], actuator, _damper_vector(WS, l),
                                   table)
-                _sample(WS, l, table, fd, actuator, first, delayed, f0, f1, f2, f3, dt)
                 x, vx, y, vy, z, vz = WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l], WS[R_Z, l], WS[R_VZ, l]
                 z1, v1 = WS[R_Z1, l], WS[R_V1, l]
                 firm = actuator == WS[R_LEVEL_1, l]
-                WS[R_X, l] = _exact_row(WS, 0, l, firm, x, vx, y, vy, z, vz, z1, v1)
-                WS[R_VX, l] = _exact_row(WS, 1, l, firm, x, vx, y, vy, z, vz, z1, v1)
-                WS[R_Y, l] = _exact_row(WS, 2, l, firm, x, vx, y, vy, z, vz, z1, v1)
-                WS[R_VY, l] = _exact_row(WS, 3, l, firm, x, vx, y, vy, z, vz, z1, v1)
+                # the next state before the sample's metrics, which read this one from the
+                # workspace, and stored after them: the next step's chain starts earlier
+                # (1.04-1.08x with the default summary, 1.03-1.12x on per-case roads, the
+                # same bits; in the Runge-Kutta lane loop the same order ran 0.85-0.98x)
+                new_x = _exact_row(WS, 0, l, firm, x, vx, y, vy, z, vz, z1, v1)
+                new_vx = _exact_row(WS, 1, l, firm, x, vx, y, vy, z, vz, z1, v1)
+                new_y = _exact_row(WS, 2, l, firm, x, vx, y, vy, z, vz, z1, v1)
+                new_vy = _exact_row(WS, 3, l, firm, x, vx, y, vy, z, vz, z1, v1)
+                _sample(WS, l, table, fd, actuator, first, delayed, f0, f1, f2, f3, dt)
+                WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l] = new_x, new_vx, new_y, new_vy
                 WS[R_ACTUATOR, l] = actuator
         elif FORCE_VECTORISES:  # the whole Runge-Kutta step in one lane loop, in registers
             kept_terms = lagged and not first
