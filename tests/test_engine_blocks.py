@@ -426,3 +426,21 @@ def test_running_max_keeps_the_value_np_fmax_gives():
     kept = peaks(values, terms)
     np.testing.assert_array_equal(kept, np.fmax(values, terms))  # a NaN ignored, as fmax
     assert not np.isnan(kept[3]) and not np.isnan(kept[4]) and np.isnan(kept[5])
+
+
+def test_the_weighted_terms_are_summed_in_the_weighting_loop_and_may_read_nothing_else(
+        monkeypatch):
+    """The quarter car's kernel sums the terms that read ``weighted`` in the weighting filter's
+    own lane loop (``_weigh``), the others in the step's: every term lands in one of the two,
+    and a term that mixes the weighted acceleration with another signal is refused."""
+    keys = signals.summary_keys()
+    _, step, weighted, _ = build._metric_lines(keys)
+    assert weighted and all("weighted" in line for line in weighted)
+    assert not any("weighted" in line for line in step)
+    pairs, _ = build.accumulators(keys)
+    assert sum(line.startswith("WS[R_ACC") for line in step + weighted) == len(pairs)
+    monkeypatch.setitem(signals.STREAMED, "mixed_term", (
+        "-", "a weighted term that also reads the body acceleration",
+        "weighted * body_acceleration", "sum", "total / n"))
+    with pytest.raises(ValueError, match="reads `weighted` and another signal"):
+        build._metric_lines(("mixed_term",))

@@ -303,12 +303,20 @@ def accumulators(metrics):
 
 
 def _metric_lines(metrics):
-    """(header constants, accumulate lines, finish lines) of the streamed metrics. Every
-    accumulator starts from 0 (a sum, or the running maximum of a term >= 0, kept with
-    ``kernel.running_max``), which is also where the kernel resets it when the summary's
-    window starts after the warm-up; a final expression's ``n`` is the window's samples,
-    ``n_summary``."""
+    """(header constants, accumulate lines, weighted accumulate lines, finish lines) of the
+    streamed metrics. Every accumulator starts from 0 (a sum, or the running maximum of a term
+    >= 0, kept with ``kernel.running_max``), which is also where the kernel resets it when the
+    summary's window starts after the warm-up; a final expression's ``n`` is the window's
+    samples, ``n_summary``. The terms that read ``weighted`` (the ISO 2631-1 weighted body
+    acceleration) are the weighted lines, which the quarter car's kernel runs in the lane loop
+    of its weighting filter; such a term reads no other signal."""
     pairs, index = accumulators(metrics)
+    for term, _ in pairs:
+        if "weighted" in _words(term) and _words(term) & set(SIGNALS):
+            raise ValueError(
+                f"the summary term {term!r} reads `weighted` and another signal: a term that "
+                "reads the weighted body acceleration may read nothing else (it is summed in "
+                "the weighting filter's own lane loop)")
     terms = " ".join(term for term, _ in pairs)
     used = [name for name in SIGNALS if name in _words(terms)]
     expressions = " ".join(SIGNALS[name][2] for name in used)
@@ -319,10 +327,12 @@ def _metric_lines(metrics):
     if "opening" in _words(expressions):
         accumulate.append("opening = actuator if ACTUATOR_IS_OPENING else 0.0")
     accumulate += [f"signal_{name} = {SIGNALS[name][2]}" for name in used]
+    weighted = []
     for j, (term, reduction) in enumerate(pairs):
+        lines = weighted if "weighted" in _words(term) else accumulate
         term = _substitute(term, local)
-        accumulate.append(f"WS[R_ACC + {j}, l] += {term}" if reduction == "sum"
-                          else f"WS[R_ACC + {j}, l] = running_max(WS[R_ACC + {j}, l], {term})")
+        lines.append(f"WS[R_ACC + {j}, l] += {term}" if reduction == "sum"
+                     else f"WS[R_ACC + {j}, l] = running_max(WS[R_ACC + {j}, l], {term})")
     finish = []
     for o, key in enumerate(metrics):
         final = metric(key)[4]
@@ -332,7 +342,7 @@ def _metric_lines(metrics):
     header = [f"N_ACCUMULATORS = {max(len(pairs), 1)}",
               f"TRACK_JERK = {'jerk' in _words(expressions)}",
               f"WEIGHTED = {'weighted' in _words(terms)}"]
-    return header, accumulate, finish
+    return header, accumulate, weighted, finish
 
 
 def _signal_lines():
@@ -353,7 +363,7 @@ def source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block=BL
     """Python source of the quarter car's kernel module for this combination (``family``: a
     ``law_family``; ``key`` names it in ``REGISTRY`` when a class cannot be imported by
     name)."""
-    metric_header, accumulate, finish = _metric_lines(metrics)
+    metric_header, accumulate, weighted, finish = _metric_lines(metrics)
     header = _common_header(family, on_off, damper_class, key, [
         f"INTEGRATOR = {int(integrator)}", *_terms_lines(damper_class),
         f"WS_LANES = {workspace_lanes(block)}", f"CACHE_LINE = {CACHE_LINE}"], block, n_p, n_q,
@@ -364,7 +374,7 @@ def source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block=BL
         "terms_tuple": _tuple_lines("row", term_count(damper_class)),
         "cell_tuple": _tuple_lines("R_K_CELL", cell_width(damper_class)),
         "signals": _signal_lines(),
-        "accumulate": accumulate, "finish": finish})
+        "accumulate": accumulate, "accumulate_weighted": weighted, "finish": finish})
 
 
 def vehicle_source(family, on_off, damper_class, metrics, n_p, n_q, n_body, n_corners,
@@ -372,7 +382,8 @@ def vehicle_source(family, on_off, damper_class, metrics, n_p, n_q, n_body, n_co
     """Python source of the kernel module of a car with ``n_corners`` corners and ``n_body``
     body coordinates (``_vehicle_template``): the quarter car's generated law, damper, signal
     and metric code run for every corner, in the lane loops ``vehicle_code`` writes out."""
-    metric_header, accumulate, finish = _metric_lines(metrics)
+    metric_header, accumulate, weighted, finish = _metric_lines(metrics)
+    accumulate = accumulate + weighted  # the car's corners sum them with the rest
     header = _common_header(family, on_off, damper_class, key, [
         f"N_BODY = {int(n_body)}", f"N_CORNERS = {int(n_corners)}"], block, n_p, n_q,
         metric_header)
