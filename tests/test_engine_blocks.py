@@ -444,3 +444,8 @@ def test_the_weighted_terms_are_summed_in_the_weighting_loop_and_may_read_nothin
         "weighted * body_acceleration", "sum", "total / n"))
     with pytest.raises(ValueError, match="reads `weighted` and another signal"):
         build._metric_lines(("mixed_term",))
+    monkeypatch.setitem(signals.STREAMED, "mixed_load", (
+        "-", "a weighted term that also reads the static load",
+        "weighted * static_load", "sum", "total / n"))
+    with pytest.raises(ValueError, match="reads `weighted` and another signal"):
+        build._metric_lines(("mixed_load",))

@@ -23,8 +23,8 @@ the continuous algebraic Riccati equation A'P + PA - (PB + N) R^-1 (B'P + N') + 
 
 from __future__ import annotations
 
-import warnings
 import functools
+import warnings
 from dataclasses import dataclass
 from typing import ClassVar
 

@@ -312,11 +312,11 @@ def _metric_lines(metrics):
     of its weighting filter; such a term reads no other signal."""
     pairs, index = accumulators(metrics)
     for term, _ in pairs:
-        if "weighted" in _words(term) and _words(term) & set(SIGNALS):
+        if "weighted" in _words(term) and _words(term) & {*SIGNALS, "static_load"}:
             raise ValueError(
                 f"the summary term {term!r} reads `weighted` and another signal: a term that "
-                "reads the weighted body acceleration may read nothing else (it is summed in "
-                "the weighting filter's own lane loop)")
+                "reads the weighted body acceleration may read nothing else, neither a signal "
+                "nor `static_load` (it is summed in the weighting filter's own lane loop)")
     terms = " ".join(term for term, _ in pairs)
     used = [name for name in SIGNALS if name in _words(terms)]
     expressions = " ".join(SIGNALS[name][2] for name in used)
