@@ -121,6 +121,19 @@ def test_the_gathered_table_cells_give_the_bits_of_the_lookups():
                 np.testing.assert_array_equal(a, b)
 
 
+def test_a_phased_step_refuses_an_odd_block_and_the_others_take_one():
+    """The phased Runge-Kutta step runs its lane loops over two equal groups of lanes: its
+    kernel is not generated for an odd block (the error names the block and an even one),
+    while the exact step's and the one-loop step's are."""
+    family = build.law_family(sa.control.SignSwitching, True)
+    with pytest.raises(ValueError, match=r"block: 7 lanes .* must be even \(give 8\)"):
+        build.source(family, True, sa.dampers.Hydraulic, RK4, ("body_acceleration_rms",), 3,
+                     18, block=7)
+    for damper, integrator in ((sa.dampers.TwoState, 0), (sa.dampers.NearLaminarHydraulic, RK4)):
+        assert "BLOCK = 7" in build.source(family, True, damper, integrator,
+                                           ("body_acceleration_rms",), 3, 2, block=7)
+
+
 class _OwnTableForce(sa.dampers.Hydraulic):
     """A force of its own on the table's terms: the inherited cell laws are not its force."""
 

@@ -116,8 +116,7 @@ R_END_TERMS = R_K_TERMS + 2 * N_TERMS  # the end's, which the next step's sample
 R_K_PLACE = R_K_TERMS + 3 * N_TERMS  # the stage's table cell: its place, then its numbers
 R_K_CELL = R_K_PLACE + 1
 ROWS = R_K_CELL + CELL_WIDTH
-HALF = BLOCK // 2  # the phased step's two groups of lanes
-REST = BLOCK - HALF
+HALF = BLOCK // 2  # the lanes of each of the phased step's two groups (BLOCK is even there)
 
 
 @numba.njit(inline="always")
@@ -723,18 +722,23 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                           dt)
         else:  # the phased step: vector lane loops, the stages in WS, between them the
             # lanes' cells gathered (or their forces computed); in two groups of lanes, so that
-            # one group's gather overlaps the other's vector code
-            _phase_sample(WS, 0, HALF, table, first, unlimited, law_in_loop, delayed)
-            _phase_sample(WS, HALF, REST, table, first, unlimited, law_in_loop, delayed)
-            _phase_first_stage(WS, 0, HALF, table, first, delayed, dt)
-            _phase_first_stage(WS, HALF, REST, table, first, delayed, dt)
-            _phase_inner_stage(WS, 0, HALF, table, R_K_RATES + 2, 0.5 * dt, R_K_TERMS + N_TERMS)
-            _phase_inner_stage(WS, HALF, REST, table, R_K_RATES + 2, 0.5 * dt,
-                               R_K_TERMS + N_TERMS)
-            _phase_inner_stage(WS, 0, HALF, table, R_K_RATES + 4, dt, R_END_TERMS)
-            _phase_inner_stage(WS, HALF, REST, table, R_K_RATES + 4, dt, R_END_TERMS)
-            _phase_last_stage(WS, 0, HALF, table, dt)
-            _phase_last_stage(WS, HALF, REST, table, dt)
+            # one group's gather overlaps the other's vector code. Each phase is called once,
+            # in a loop over the groups (and the two inner stages): numba inlines a call's
+            # whole body at each call site, and the eight sites of the two groups took about
+            # half of the table kernel's compilation
+            for g in range(2):
+                _phase_sample(WS, g * HALF, HALF, table, first, unlimited,
+                              law_in_loop, delayed)
+            for g in range(2):
+                _phase_first_stage(WS, g * HALF, HALF, table, first,
+                                   delayed, dt)
+            for stage in range(2):  # the second stage (to mid-step) and the third (to the end)
+                for g in range(2):
+                    _phase_inner_stage(WS, g * HALF, HALF, table,
+                                       R_K_RATES + 2 + 2 * stage, (0.5 + 0.5 * stage) * dt,
+                                       R_K_TERMS + N_TERMS if stage == 0 else R_END_TERMS)
+            for g in range(2):
+                _phase_last_stage(WS, g * HALF, HALF, table, dt)
         if WEIGHTED:  # the comfort weighting of this sample, in a lane loop of its own
             for l in range(BLOCK):
                 _weigh(WS, l, f0, f1, f2, f3)

@@ -35,6 +35,7 @@ from numba.core.registry import cpu_target
 
 from .. import _compiled, _workers
 from . import vehicle_code
+from .kernel import EXACT
 from ..control import LAWS
 from ..dampers import Damper
 from ..signals import SIGNAL_INDEX, SIGNALS, metric
@@ -363,6 +364,11 @@ def source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block=BL
     """Python source of the quarter car's kernel module for this combination (``family``: a
     ``law_family``; ``key`` names it in ``REGISTRY`` when a class cannot be imported by
     name)."""
+    if integrator != EXACT and not damper_class.force_vectorises and block % 2:
+        raise ValueError(
+            f"block: {block} lanes for {damper_class.__name__}, whose Runge-Kutta step runs "
+            "in phases over two equal groups of lanes; the block must be even (give "
+            f"{block + 1})")
     metric_header, accumulate, weighted, finish = _metric_lines(metrics)
     header = _common_header(family, on_off, damper_class, key, [
         f"INTEGRATOR = {int(integrator)}", *_terms_lines(damper_class),

@@ -103,7 +103,7 @@ _GATHER_GROUP = 4  # lanes whose cells one group of vector loads and shuffles mo
 @intrinsic
 def gather_cells(typing_context, workspace, place_row, cell_row, table, first_lane, lanes,
                  width):
-    """Copy, for each of the ``lanes`` lanes from ``first_lane`` on (integer constants), the
+    """Copy, for each of the ``lanes`` lanes (an integer constant) from ``first_lane`` on, the
     ``width`` neighbouring numbers of ``table`` from the flat index (C order) in workspace row
     ``place_row`` into workspace rows ``cell_row`` to ``cell_row + width - 1``: the lanes'
     table cells, gathered between two lane loops of vector code (``Damper.cell_width``).
@@ -116,12 +116,13 @@ def gather_cells(typing_context, workspace, place_row, cell_row, table, first_la
     of their own had cost as much as the rest of the hydraulic table's step;
     docs/engine.md, "Blocks, lanes"). Other widths and the lanes past the last group of four
     are copied one number at a time."""
-    literal = (first_lane, lanes, width)
+    literal = (lanes, width)
     if not (all(isinstance(value, types.IntegerLiteral) for value in literal)
+            and isinstance(first_lane, types.Integer)
             and all(isinstance(array, types.Array) and array.ndim == 2 and array.layout == "C"
                     and array.dtype == types.float64 for array in (workspace, table))):
         return None
-    first, count, cell_width = (value.literal_value for value in literal)
+    count, cell_width = (value.literal_value for value in literal)
 
     def codegen(context, builder, signature, arguments):
         ir = llvmlite.ir
@@ -129,20 +130,21 @@ def gather_cells(typing_context, workspace, place_row, cell_row, table, first_la
         group = ir.VectorType(ir.DoubleType(), _GATHER_GROUP)
         rows = context.make_array(signature.args[0])(context, builder, arguments[0])
         cells = context.make_array(signature.args[3])(context, builder, arguments[3])
-        place, cell = (context.cast(builder, arguments[k], signature.args[k], types.int64)
-                       for k in (1, 2))
+        place, cell, first = (context.cast(builder, arguments[k], signature.args[k],
+                                           types.int64) for k in (1, 2, 4))
         lanes_per_row = builder.extract_value(rows.shape, 1)
 
-        def at_row(row, lane, offset=0):  # the address of (row + offset, lane) of workspace
+        def at_row(row, lane, offset=0):  # the address of (row + offset, first + lane)
             row = builder.add(row, ir.Constant(i64, offset))
+            column = builder.add(first, ir.Constant(i64, lane))
             return builder.gep(rows.data, [builder.add(builder.mul(row, lanes_per_row),
-                                                       ir.Constant(i64, lane))])
+                                                       column)])
 
         def vector_at(address):
             return builder.bitcast(address, group.as_pointer())
 
-        lane = first
-        while cell_width == _GATHER_GROUP and lane + _GATHER_GROUP <= first + count:
+        lane = 0
+        while cell_width == _GATHER_GROUP and lane + _GATHER_GROUP <= count:
             index = builder.fptoui(builder.load(vector_at(at_row(place, lane)), align=8),
                                    ir.VectorType(i64, _GATHER_GROUP))
             v = [builder.load(vector_at(builder.gep(cells.data, [builder.extract_element(
@@ -150,7 +152,7 @@ def gather_cells(typing_context, workspace, place_row, cell_row, table, first_la
             for j, values in enumerate(_transposed(builder, v)):  # number j of the four cells
                 builder.store(values, vector_at(at_row(cell, lane, j)), align=8)
             lane += _GATHER_GROUP
-        for lane in range(lane, first + count):
+        for lane in range(lane, count):
             index = builder.fptoui(builder.load(at_row(place, lane)), i64)
             for j in range(cell_width):
                 number = builder.gep(cells.data, [builder.add(index, ir.Constant(i64, j))])
