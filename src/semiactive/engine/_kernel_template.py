@@ -484,17 +484,24 @@ def _rk4_lane(WS, l, table, first, unlimited, law_in_loop, delayed, kept_terms, 
 
 
 @numba.njit(inline="always")
-def _phase_sample(WS, first_lane, lanes, table, first, unlimited, law_in_loop, delayed):
+def _phase_sample(WS, first_lane, lanes, table, first, unlimited, law_in_loop, delayed,
+                  kept_terms):
     """The phased step's first lane loop, over ``lanes`` lanes from ``first_lane`` on: the law
     and the actuator at the sample, at mid-step and at the end, and their terms, in vector
-    code; the first stage's state (the step's start), its cell place and its inputs
-    (``_stage_inputs``)."""
+    code (the sample's the last step's end terms where ``kept_terms``, as in ``_rk4_lane``:
+    one opening's square root fewer per lane, the table's kernel 1.01-1.12x with the RMS
+    only over four processes, the same bits); the first stage's state (the step's start), its
+    cell place and its inputs (``_stage_inputs``)."""
     for l in range(first_lane, first_lane + lanes):
         target, actuator = _actuate(WS, l, table, first, unlimited, law_in_loop, delayed)
         middle, end = _lagged(target, actuator, WS[R_DECAY_HALF, l])
         WS[R_K_ACTUATOR, l], WS[R_K_ACTUATOR + 1, l] = actuator, end
         q = _damper_vector(WS, l)
-        _keep_terms(WS, R_K_TERMS, l, damper_terms(actuator, q, table))
+        if DAMPER_HAS_TERMS and kept_terms:
+            for j in range(N_TERMS):
+                WS[R_K_TERMS + j, l] = WS[R_END_TERMS + j, l]
+        else:
+            _keep_terms(WS, R_K_TERMS, l, damper_terms(actuator, q, table))
         _keep_terms(WS, R_K_TERMS + N_TERMS, l, damper_terms(middle, q, table))
         _keep_terms(WS, R_END_TERMS, l, damper_terms(end, q, table))
         for j in range(4):
@@ -726,9 +733,10 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
             # in a loop over the groups (and the two inner stages): numba inlines a call's
             # whole body at each call site, and the eight sites of the two groups took about
             # half of the table kernel's compilation
+            kept_terms = lagged and not first
             for g in range(2):
                 _phase_sample(WS, g * HALF, HALF, table, first, unlimited,
-                              law_in_loop, delayed)
+                              law_in_loop, delayed, kept_terms)
             for g in range(2):
                 _phase_first_stage(WS, g * HALF, HALF, table, first,
                                    delayed, dt)
