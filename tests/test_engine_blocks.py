@@ -106,7 +106,10 @@ class _TableWithoutCells(sa.dampers.Hydraulic):
 def test_the_gathered_table_cells_give_the_bits_of_the_lookups():
     # one damper table, the lanes differing by their roads: full blocks, in two groups of
     # lanes; blocks of 6 leave groups of 3 (a cell copied a number at a time), of 12 one group
-    # of four lanes and two more, of 64 (the phased step's largest) two groups of 32 lanes
+    # of four lanes and two more, of 64 (the phased step's largest) two groups of 32 lanes.
+    # Cases 0-8 have an ideal valve: a block holding one of them recomputes the sample's terms
+    # every step, a block of lagged cases only takes them from the last step's end (the phased
+    # step's kept terms), and the blocks of 6, 12, 16 and 64 mix the two differently
     road = sa.roads.Chirp(end_frequency=8.0, sweep_rate=5.0, amplitude=np.linspace(0.01, 0.05, N))
     fields = dict(time_constant=np.where(np.arange(N) < 9, 0.0, 0.005))
     for summary, blocks in ((None, (16, 6)), (["body_acceleration_rms"], (12, 64))):
@@ -126,7 +129,7 @@ def test_a_phased_step_refuses_an_odd_block_and_the_others_take_one():
     kernel is not generated for an odd block (the error names the block and an even one),
     while the exact step's and the one-loop step's are."""
     family = build.law_family(sa.control.SignSwitching, True)
-    with pytest.raises(ValueError, match=r"block: 7 lanes .* must be even \(give 8\)"):
+    with pytest.raises(ValueError, match=r"block: 7 lanes .* must be even \(give 8, or None"):
         build.source(family, True, sa.dampers.Hydraulic, RK4, ("body_acceleration_rms",), 3,
                      18, block=7)
     for damper, integrator in ((sa.dampers.TwoState, 0), (sa.dampers.NearLaminarHydraulic, RK4)):

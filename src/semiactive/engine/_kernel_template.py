@@ -731,7 +731,7 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
             # lanes' cells gathered (or their forces computed); in two groups of lanes, so that
             # one group's gather overlaps the other's vector code. Each phase is called once,
             # in a loop over the groups (and the two inner stages): numba inlines a call's
-            # whole body at each call site, and the eight sites of the two groups took about
+            # whole body at each call site, and the ten sites of the two groups took about
             # half of the table kernel's compilation
             kept_terms = lagged and not first
             for g in range(2):

@@ -368,7 +368,7 @@ def source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block=BL
         raise ValueError(
             f"block: {block} lanes for {damper_class.__name__}, whose Runge-Kutta step runs "
             "in phases over two equal groups of lanes; the block must be even (give "
-            f"{block + 1})")
+            f"{block + 1}, or None for the form's own block)")
     metric_header, accumulate, weighted, finish = _metric_lines(metrics)
     header = _common_header(family, on_off, damper_class, key, [
         f"INTEGRATOR = {int(integrator)}", *_terms_lines(damper_class),

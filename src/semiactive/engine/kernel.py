@@ -103,10 +103,12 @@ _GATHER_GROUP = 4  # lanes whose cells one group of vector loads and shuffles mo
 @intrinsic
 def gather_cells(typing_context, workspace, place_row, cell_row, table, first_lane, lanes,
                  width):
-    """Copy, for each of the ``lanes`` lanes (an integer constant) from ``first_lane`` on, the
-    ``width`` neighbouring numbers of ``table`` from the flat index (C order) in workspace row
-    ``place_row`` into workspace rows ``cell_row`` to ``cell_row + width - 1``: the lanes'
-    table cells, gathered between two lane loops of vector code (``Damper.cell_width``).
+    """Copy, for each of the ``lanes`` lanes from ``first_lane`` on (``lanes`` and ``width``
+    integer constants, ``first_lane`` any integer; the lanes within the workspace's rows, which
+    nothing checks), the ``width`` neighbouring numbers of ``table`` from the flat index (C
+    order) in workspace row ``place_row`` into workspace rows ``cell_row`` to
+    ``cell_row + width - 1``: the lanes' table cells, gathered between two lane loops of vector
+    code (``Damper.cell_width``).
 
     workspace : 2-D C-contiguous float array (rows, lanes of the block); table : 2-D
     C-contiguous float array; the places are whole numbers as floats, within the table.
