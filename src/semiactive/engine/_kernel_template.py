@@ -497,8 +497,8 @@ def _phase_sample(WS, first_lane, lanes, table, first, unlimited, law_in_loop, d
         middle, end = _lagged(target, actuator, WS[R_DECAY_HALF, l])
         WS[R_K_ACTUATOR, l], WS[R_K_ACTUATOR + 1, l] = actuator, end
         q = _damper_vector(WS, l)
-        if DAMPER_HAS_TERMS and kept_terms:
-            for j in range(N_TERMS):
+        if DAMPER_HAS_TERMS and kept_terms:  # row by row: as ``_keep_terms`` of ``_terms_at``
+            for j in range(N_TERMS):  # the table's kernel ran at 0.29x (fifteenth session)
                 WS[R_K_TERMS + j, l] = WS[R_END_TERMS + j, l]
         else:
             _keep_terms(WS, R_K_TERMS, l, damper_terms(actuator, q, table))
@@ -680,6 +680,7 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
             t += 1
         first = k == 0
         unlimited = first or rate_free  # no rate limit at this sample
+        kept_terms = lagged and not first  # the sample's actuator terms are the last end's
         if k == warm_steps:  # the summary's window starts: every accumulator from 0
             for j in range(N_ACCUMULATORS):
                 for l in range(BLOCK):
@@ -723,7 +724,6 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                 WS[R_X, l], WS[R_VX, l], WS[R_Y, l], WS[R_VY, l] = new_x, new_vx, new_y, new_vy
                 WS[R_ACTUATOR, l] = actuator
         elif FORCE_VECTORISES:  # the whole Runge-Kutta step in one lane loop, in registers
-            kept_terms = lagged and not first
             for l in range(BLOCK):
                 _rk4_lane(WS, l, table, first, unlimited, law_in_loop, delayed, kept_terms,
                           dt)
@@ -733,7 +733,6 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
             # in a loop over the groups (and the two inner stages): numba inlines a call's
             # whole body at each call site, and the ten sites of the two groups took about
             # half of the table kernel's compilation
-            kept_terms = lagged and not first
             for g in range(2):
                 _phase_sample(WS, g * HALF, HALF, table, first, unlimited,
                               law_in_loop, delayed, kept_terms)
