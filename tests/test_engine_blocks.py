@@ -465,3 +465,22 @@ def test_the_weighted_terms_are_summed_in_the_weighting_loop_and_may_read_nothin
         "weighted * static_load", "sum", "total / n"))
     with pytest.raises(ValueError, match="reads `weighted` and another signal"):
         build._metric_lines(("mixed_load",))
+
+
+def test_zeros_on_lines_start_on_a_cache_line_whatever_the_allocator_gives():
+    from semiactive.engine.kernel import CACHE_LINE, zeros_on_lines
+
+    @numba.njit
+    def made(count, rows, columns):
+        offsets = np.empty(count, np.int64)
+        keep = []  # every array alive, so that each comes from a new place
+        for j in range(count):
+            array = zeros_on_lines((rows + j, columns))
+            offsets[j] = array.ctypes.data % (8 * CACHE_LINE)
+            keep.append(array)
+        return offsets, keep[-1], zeros_on_lines((2, 3, columns))
+
+    offsets, last, three = made(64, 5, 24)
+    assert not offsets.any()
+    assert last.shape == (68, 24) and last.strides == (192, 8) and not last.any()
+    assert three.shape == (2, 3, 24) and three.flags.c_contiguous and not three.any()

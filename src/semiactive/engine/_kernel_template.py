@@ -58,7 +58,7 @@ from semiactive.control.base import on_off_demand, rate_limited
 from semiactive.control.sensing import N_ESTIMATOR, exact_measure, is_exact, measure
 from semiactive.engine.kernel import (EXACT, FLAG_OUT_OF_RANGE, accelerations, biquad,
                                      copy_across, gather_cells, hermite, prefetch,
-                                     running_max)
+                                     running_max, zeros_on_lines)
 from semiactive.metrics import jerk_sample_kernel as jerk_sample
 
 # <header>
@@ -596,12 +596,12 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
     table = tables[table_of_case[case[0]]]  # the block's table, where its laws read one
     n_p = law_parameters.shape[1]
     n_q = damper_parameters.shape[1]
-    WS = np.zeros((ROWS, WS_LANES))  # every per-lane value in one array (rows named above,
+    WS = zeros_on_lines((ROWS, WS_LANES))  # every per-lane value in one array (rows named above,
     # the lanes past BLOCK padding: build.workspace_lanes)
-    ring = np.zeros((delay_steps + 1, BLOCK))
+    ring = zeros_on_lines((delay_steps + 1, BLOCK))
     estimators = np.zeros((BLOCK, N_ESTIMATOR))
-    ZB = np.empty((CHUNK + 1, BLOCK))
-    VB = np.empty((CHUNK + 1, BLOCK))
+    ZB = zeros_on_lines((CHUNK + 1, BLOCK))
+    VB = zeros_on_lines((CHUNK + 1, BLOCK))
     for l in range(BLOCK):
         i = case[l]
         for j in range(5):

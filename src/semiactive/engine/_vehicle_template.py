@@ -32,7 +32,8 @@ import numpy as np
 
 from semiactive.control.base import on_off_demand, rate_limited
 from semiactive.control.sensing import exact_measure
-from semiactive.engine.kernel import FLAG_OUT_OF_RANGE, biquad, hermite, running_max
+from semiactive.engine.kernel import (FLAG_OUT_OF_RANGE, biquad, hermite, running_max,
+                                     zeros_on_lines)
 from semiactive.metrics import jerk_sample_kernel as jerk_sample
 
 # <header>
@@ -165,11 +166,11 @@ def run_block(b, inverse_body, kinematics, seat_row, car, law_parameters, contro
     writes = lane_writes[b * BLOCK:(b + 1) * BLOCK]
     n_p = law_parameters.shape[2]
     n_q = damper_parameters.shape[2]
-    WS = np.zeros((ROWS, BLOCK))
-    ring = np.zeros((delay_steps + 1, NC, BLOCK))
-    ZB = np.empty((CHUNK + 1, NC, BLOCK))
-    VB = np.empty((CHUNK + 1, NC, BLOCK))
-    PB = np.empty((CHUNK, NC, BLOCK))
+    WS = zeros_on_lines((ROWS, BLOCK))
+    ring = zeros_on_lines((delay_steps + 1, NC, BLOCK))
+    ZB = zeros_on_lines((CHUNK + 1, NC, BLOCK))
+    VB = zeros_on_lines((CHUNK + 1, NC, BLOCK))
+    PB = zeros_on_lines((CHUNK, NC, BLOCK))
     lane_road = np.empty((NC, BLOCK), np.intp)
     lane_preview = np.empty((NC, BLOCK), np.intp)
     for l in range(BLOCK):

@@ -35,7 +35,7 @@ from numba.core.registry import cpu_target
 
 from .. import _compiled, _workers
 from . import vehicle_code
-from .kernel import EXACT
+from .kernel import CACHE_LINE, EXACT
 from ..control import LAWS
 from ..dampers import Damper
 from ..signals import SIGNAL_INDEX, SIGNALS, metric
@@ -257,8 +257,6 @@ PHASED_BLOCKS = (64, 32)
 CHUNK = 32
 """Road samples per lane copied at a time into the block's L1-resident road buffer (a
 multiple of four: ``kernel.copy_across`` fills it four samples at a time)."""
-CACHE_LINE = 8
-"""Float64 numbers in a cache line (64 bytes)."""
 
 
 def workspace_lanes(block) -> int:

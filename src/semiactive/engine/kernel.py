@@ -1,9 +1,9 @@
 """Compiled building blocks of the batch kernel (``_kernel_template``, ``build``).
 
 Plain numba functions inlined into every generated kernel: the quarter car's accelerations,
-the cubic Hermite road, one section of the comfort weighting filter, the running maximum and
-the gather of a block's table cells. The constants name the integrators and the flags the
-kernel counts.
+the cubic Hermite road, one section of the comfort weighting filter, the running maximum, the
+gather of a block's table cells and the kernels' cache-line-aligned arrays. The constants name
+the integrators and the flags the kernel counts.
 """
 
 from __future__ import annotations
@@ -12,12 +12,15 @@ import llvmlite.ir
 import numba
 import numpy as np
 from numba.core import cgutils, types
+from numba.core.imputils import impl_ret_new_ref
 from numba.extending import intrinsic
+from numba.np.arrayobj import _empty_nd_impl
 
 EXACT = 0
 RK4 = 1
 
 N_COMFORT_SECTIONS = 4
+CACHE_LINE = 8  # float64 numbers in a 64-byte cache line
 N_FLAGS = 1
 FLAG_OUT_OF_RANGE = 0  # samples where the damper left the range of its model (its table)
 
@@ -236,3 +239,38 @@ def pad_sections(sos):
     padded[:, 0] = padded[:, 3] = 1.0
     padded[:sos.shape[0]] = sos
     return padded
+
+
+class _LineAligned:
+    """numba's target context, except that the arrays it makes start on a cache line."""
+
+    def __init__(self, context):
+        self._context = context
+
+    def __getattr__(self, name):
+        return getattr(self._context, name)
+
+    def get_preferred_array_alignment(self, dtype):
+        return 8 * CACHE_LINE  # bytes
+
+
+@intrinsic
+def zeros_on_lines(typing_context, shape):
+    """``np.zeros(shape)`` (a tuple of ints; float64, C order) whose first number starts a
+    64-byte cache line. numba starts the arrays it makes on 32 bytes, so a kernel's workspace
+    row of whole lines may start half way through one, and every 8-number vector load and
+    store of it then touches two lines: the seed's kernel ran 1.4-1.6x slower with its
+    workspace 32 bytes off a line than on one (the same bits), and which of the two a block
+    got depended on where the allocator put it."""
+    if not (isinstance(shape, types.BaseTuple) and len(shape) > 0
+            and all(isinstance(size, types.Integer) for size in shape)):
+        return None
+    array_type = types.Array(types.float64, len(shape), "C")
+
+    def codegen(context, builder, signature, arguments):
+        sizes = [context.cast(builder, builder.extract_value(arguments[0], j), size,
+                              types.intp) for j, size in enumerate(shape)]
+        array = _empty_nd_impl(_LineAligned(context), builder, array_type, sizes)
+        cgutils.memset(builder, array.data, builder.mul(array.itemsize, array.nitems), 0)
+        return impl_ret_new_ref(context, builder, array_type, array._getvalue())
+    return array_type(shape), codegen
