@@ -269,7 +269,8 @@ def workspace_lanes(block) -> int:
     the rows it loads (the maps). Against rows of ``block`` numbers, in alternating processes,
     the seed's kernel ran 1.03-1.05x faster with the RMS only and 1.0-1.3x with the default
     summary (docs/speed_log.md, thirteenth session). A row is longer than ``block`` only as
-    padding: no lane loop reads past ``block``."""
+    padding: no lane loop reads past ``block``. The workspace starts on a line
+    (``kernel.zeros_on_lines``), so every row does."""
     lines = -(-block // CACHE_LINE)
     return CACHE_LINE * (lines if lines % 2 else lines + 1)
 
