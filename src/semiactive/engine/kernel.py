@@ -259,7 +259,7 @@ def zeros_on_lines(typing_context, shape):
     """``np.zeros(shape)`` (a tuple of ints; float64, C order) whose first number starts a
     64-byte cache line. numba starts the arrays it makes on 32 bytes, so a kernel's workspace
     row of whole lines may start half way through one, and every 8-number vector load and
-    store of it then touches two lines: the seed's kernel ran 1.4-1.6x slower with its
+    store of it then touches two lines: the seed's kernel ran 1.3-1.6x slower with its
     workspace 32 bytes off a line than on one (the same bits), and which of the two a block
     got depended on where the allocator put it."""
     if not (isinstance(shape, types.BaseTuple) and len(shape) > 0
