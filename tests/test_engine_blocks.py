@@ -484,3 +484,10 @@ def test_zeros_on_lines_start_on_a_cache_line_whatever_the_allocator_gives():
     assert not offsets.any()
     assert last.shape == (68, 24) and last.strides == (192, 8) and not last.any()
     assert three.shape == (2, 3, 24) and three.flags.c_contiguous and not three.any()
+
+    @numba.njit
+    def negative(rows):
+        return zeros_on_lines((rows, 8))
+
+    with pytest.raises(ValueError, match="negative dimensions"):
+        negative(-1)  # as np.zeros, not a write past the allocation

@@ -14,7 +14,7 @@ import numpy as np
 from numba.core import cgutils, types
 from numba.core.imputils import impl_ret_new_ref
 from numba.extending import intrinsic
-from numba.np.arrayobj import _empty_nd_impl
+from numba.np.arrayobj import _empty_nd_impl, _parse_shape
 
 EXACT = 0
 RK4 = 1
@@ -268,8 +268,8 @@ def zeros_on_lines(typing_context, shape):
     array_type = types.Array(types.float64, len(shape), "C")
 
     def codegen(context, builder, signature, arguments):
-        sizes = [context.cast(builder, builder.extract_value(arguments[0], j), size,
-                              types.intp) for j, size in enumerate(shape)]
+        sizes = _parse_shape(context, builder, signature.args[0], arguments[0])  # as np.zeros:
+        # a negative size raises ValueError
         array = _empty_nd_impl(_LineAligned(context), builder, array_type, sizes)
         cgutils.memset(builder, array.data, builder.mul(array.itemsize, array.nitems), 0)
         return impl_ret_new_ref(context, builder, array_type, array._getvalue())
