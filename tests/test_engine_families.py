@@ -54,14 +54,10 @@ def test_every_library_law_declares_the_length_of_its_parameter_vector(law_class
 def test_the_on_off_laws_of_one_kind_and_the_linear_clipped_laws_share_families():
     on_off = build.law_family(sa.control.SignSwitching, True)
     assert on_off == (sa.control.Passive, sa.control.SignSwitching, sa.control.Skyhook,
-                      sa.control.Groundhook, sa.control.ADD, sa.control.SkyhookADD)
-    # Passive by its constant switching function; the laws that read the accelerations share
-    # a quarter car's kernel, and keep their own in a car's, where they cost a stage more
-    assert build.law_family(sa.control.ADD, True) == on_off
-    assert build.law_family(sa.control.SignSwitching, True, vehicle=True) == on_off[:4]
-    assert build.law_family(sa.control.ADD, True, vehicle=True) == on_off[4:]
+                      sa.control.Groundhook)  # Passive by its constant switching function
     assert build.kernel_on_off(sa.control.Passive, False)
     assert not build.kernel_on_off(sa.control.HybridHook, False)
+    assert build.law_family(sa.control.ADD, True) == (sa.control.ADD, sa.control.SkyhookADD)
     clipped = (sa.control.PowerDriven, sa.control.Skyhook, sa.control.Groundhook,
                sa.control.ClippedLQR)
     for law_class in clipped:
@@ -132,7 +128,7 @@ def test_each_linear_clipped_law_is_its_own_definition():
      sa.dampers.Hydraulic()),
     (OwnPowerDriven(), sa.control.PowerDriven(), sa.dampers.Continuous(
         c_min=300.0, c_max=np.linspace(1500.0, 3000.0, N))),
-], ids=["groundhook on TwoState, in the seed's family",
+], ids=["groundhook on TwoState, its family's last law",
         "skyhook-ADD on Hydraulic, with a parameter and the accelerations",
         "power-driven on Continuous, in the linear clipped laws' kernel"])
 def test_a_law_run_in_its_familys_kernel_gives_the_bits_of_its_own_kernel(own, library, damper):

@@ -89,22 +89,16 @@ def kernel_on_off(law_class, on_off) -> bool:
     return bool(on_off) or law_class.constant_switching is not None
 
 
-def law_family(law_class, on_off, vehicle=False) -> tuple:
+def law_family(law_class, on_off) -> tuple:
     """The laws whose rules one kernel holds, ``law_class`` among them; a family of one for a
     law outside the library (``control.LAWS``) or one that does not declare its
     ``parameter_count``. Two kinds of family:
 
     - on-off laws: the library's on-off laws that declare their ``parameter_count`` and share
-      the law's kind (semi-active or active), and for a car's kernel (``vehicle``) also its
-      need of the accelerations (``reads_acceleration``). Each lane computes every member's
-      switching function and keeps its own case's (branches the vectoriser turns into
-      selects): a few multiplications each, nothing against the step's hundreds of
-      operations. A quarter car's kernel computes the accelerations at a control sample for
-      every lane of a family whose law reads them (a damper force and two accelerations; the
-      seed's kernel with them ran at 1.00-1.04x of its speed without, the same bits), so the
-      laws that read them (ADD, SkyhookADD) share the seed's kernel: one kernel fewer to
-      compile. A car's kernel would evaluate its whole body's rates once more per control
-      sample for them, so there they keep a kernel of their own.
+      the law's need of the accelerations (``reads_acceleration``) and its kind (semi-active or
+      active). Each lane computes every member's switching function and keeps its own case's
+      (branches the vectoriser turns into selects): a few multiplications each, nothing
+      against the step's hundreds of operations.
     - clipped continuous laws: the library's laws with the same ``clipped_force`` function
       (``measurements.linear_clipped_force``: skyhook, groundhook, power-driven, clipped LQR),
       which differ only in their gains: one rule, no choice in the kernel.
@@ -128,7 +122,7 @@ def law_family(law_class, on_off, vehicle=False) -> tuple:
                      and cls.parameter_count is not None)
 
     def kind(cls):
-        return (reads_acceleration(cls) if vehicle else None), cls.active
+        return reads_acceleration(cls), cls.active
 
     return tuple(cls for cls in LAWS if switching_rule(cls) is not None
                  and cls.parameter_count is not None and kind(cls) == kind(law_class))
@@ -140,12 +134,12 @@ def _chooses(family, on_off) -> bool:
     return on_off and len(family) > 1
 
 
-def law_vector(law_class, on_off, parameters, vehicle=False):
-    """The law argument of ``law_class``'s kernel (a car's where ``vehicle``) from the cases'
-    law vectors ``parameters`` (..., n_p): as they are for a family of one; for a family
-    (``law_family``), padded with zeros to the family's longest vector and ended by the law's
-    index in its family, which picks each case's law in the kernel."""
-    family = law_family(law_class, on_off, vehicle)
+def law_vector(law_class, on_off, parameters):
+    """The law argument of ``law_class``'s kernel from the cases' law vectors ``parameters``
+    (..., n_p): as they are for a family of one; for a family (``law_family``), padded with
+    zeros to the family's longest vector and ended by the law's index in its family, which
+    picks each case's law in the kernel."""
+    family = law_family(law_class, on_off)
     if not _chooses(family, on_off):
         return parameters
     count = law_class.parameter_count
@@ -192,7 +186,7 @@ def _header(family, on_off, damper_class, key):
         *_law_lines(family, on_off, key),
         *_import_line(damper_class, "_Damper", f"{key}:damper").split("\n"),
         f"LAW_ON_OFF = {bool(on_off)}",
-        f"LAW_READS_ACCELERATION = {any(map(reads_acceleration, family))}",
+        f"LAW_READS_ACCELERATION = {reads_acceleration(family[0])}",
         "damper_target = _Damper.target_law",
         "damper_force = _Damper.force_law",
         "damper_coefficient = _Damper.coefficient_law",
@@ -532,8 +526,8 @@ def vehicle_kernel(law_class, on_off, damper_class, metrics, n_p, n_q, n_body, n
     """The ``BatchKernel`` of a car with several corners (``_vehicle_template``) for
     this (law class, on-off form, damper class, streamed metrics, vector lengths, body
     coordinates, corners, block size): the one of the law's family, as ``kernel``."""
-    return _family_vehicle_kernel(law_family(law_class, on_off, vehicle=True), on_off,
-                                  damper_class, metrics, n_p, n_q, n_body, n_corners, block)
+    return _family_vehicle_kernel(law_family(law_class, on_off), on_off, damper_class,
+                                  metrics, n_p, n_q, n_body, n_corners, block)
 
 
 @functools.lru_cache(maxsize=None)

@@ -16,8 +16,6 @@ from numba.core.imputils import impl_ret_new_ref
 from numba.extending import intrinsic
 from numba.np.arrayobj import _empty_nd_impl, _parse_shape
 
-from ..hydraulics import _fused_multiply_add
-
 EXACT = 0
 RK4 = 1
 
@@ -30,19 +28,9 @@ FLAG_OUT_OF_RANGE = 0  # samples where the damper left the range of its model (i
 @numba.njit
 def accelerations(x, vx, y, vy, z, vz, damper_force, inv_m1, inv_m2, k1, k2, c2):
     """Body and wheel accelerations [m/s^2] (seed Eqs. 2-5) with the damper force on the body
-    ``damper_force`` [N]; inv_m1, inv_m2 are 1/m1, 1/m2 [1/kg].
-
-    Every product is fused or rounded where this says (``_fused_multiply_add``; the two
-    accelerations are multiply-adds of +0, which LLVM keeps as they are), not where the
-    kernel's ``contract`` flag lets LLVM choose. LLVM fuses a product into a sum only when the
-    product has no other use, so with the choice left to it the bits of a lane's accelerations
-    depended on what else the kernel computed from the same state: a family's kernel that also
-    computes the accelerations at a control sample for the laws that read them (ADD) gave the
-    other laws of the family the last bits of a kernel of their own only this way."""
-    fma = _fused_multiply_add
-    suspension = fma(k1, y - x, damper_force)
-    wheel = fma(k2, z - y, fma(c2, vz - vy, -suspension))
-    return fma(suspension, inv_m1, 0.0), fma(wheel, inv_m2, 0.0)
+    ``damper_force`` [N]; inv_m1, inv_m2 are 1/m1, 1/m2 [1/kg]."""
+    suspension = k1 * (y - x) + damper_force
+    return suspension * inv_m1, (k2 * (z - y) + c2 * (vz - vy) - suspension) * inv_m2
 
 
 @numba.njit(error_model="numpy")  # no ZeroDivisionError path, which stops a lane loop's vectors

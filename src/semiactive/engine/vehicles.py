@@ -423,7 +423,7 @@ def prepare(plan: VehiclePlan, block: int = build.BLOCK, load=build.compiled):
                np.zeros((n, n_corners, N_FLAGS), dtype=np.int64))
     first = plan.corners[0]
     on_off = build.kernel_on_off(type(first.controller), plan.on_off)
-    laws = build.law_vector(type(first.controller), on_off, plan.law_parameters, vehicle=True)
+    laws = build.law_vector(type(first.controller), on_off, plan.law_parameters)
     kernel = build.vehicle_kernel(type(first.controller), on_off, type(first.damper),
                                   plan.metrics, laws.shape[2], plan.damper_parameters.shape[2],
                                   n_body, n_corners, block)
