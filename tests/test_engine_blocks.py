@@ -103,7 +103,10 @@ class _TableWithoutCells(sa.dampers.Hydraulic):
     force_of_cell_law = None
 
 
-def test_the_gathered_table_cells_give_the_bits_of_the_lookups():
+@pytest.mark.parametrize("gathers", [True, False], ids=["cells gathered (AVX-512's form)",
+                                                      "stage forces in loops (AVX2's form)"])
+def test_the_gathered_table_cells_give_the_bits_of_the_lookups(gathers, monkeypatch):
+    # the machine's form chosen either way (build.GATHERS_CELLS), so that both run anywhere;
     # one damper table, the lanes differing by their roads: full blocks, in two groups of
     # lanes; blocks of 6 leave groups of 3 (a cell copied a number at a time), of 12 one group
     # of four lanes and two more, of 64 (the phased step's largest) two groups of 32 lanes.
@@ -112,6 +115,7 @@ def test_the_gathered_table_cells_give_the_bits_of_the_lookups():
     # step's kept terms), and the blocks of 6, 12, 16 and 64 mix the two differently
     road = sa.roads.Chirp(end_frequency=8.0, sweep_rate=5.0, amplitude=np.linspace(0.01, 0.05, N))
     fields = dict(time_constant=np.where(np.arange(N) < 9, 0.0, 0.005))
+    monkeypatch.setattr(build, "GATHERS_CELLS", gathers)
     for summary, blocks in ((None, (16, 6)), (["body_acceleration_rms"], (12, 64))):
         cells = _plan(sa.dampers.Hydraulic(**fields), sa.control.SignSwitching(), road, summary)
         lookups = _plan(_TableWithoutCells(**fields), sa.control.SignSwitching(), road, summary)
@@ -120,6 +124,8 @@ def test_the_gathered_table_cells_give_the_bits_of_the_lookups():
         reference = fast.run(lookups)
         assert np.all(np.isfinite(reference[1]))
         for block in blocks:
+            prepared = fast.prepare(cells, block)[0]
+            assert prepared.module.CELL_WIDTH == (sa.hydraulics.CELL_WIDTH if gathers else 0)
             for a, b in zip(reference, fast.run(cells, block=block)):
                 np.testing.assert_array_equal(a, b)
 
@@ -151,9 +157,21 @@ def test_the_kernel_gathers_cells_only_for_the_cell_laws_of_the_force():
         assert not build.reads_cells(damper) and build.cell_width(damper) == 0
 
 
-def test_a_phased_step_takes_larger_blocks_where_its_tables_fill_them():
+def test_the_machine_form_follows_numbas_target_cpu(monkeypatch):
+    for features, avx512 in (("+avx2,+fma,-avx512f", False), ("+avx2,+avx512f", True)):
+        monkeypatch.setattr(numba.config, "CPU_FEATURES", features)
+        assert build._compiles_for_avx512() is avx512
+    monkeypatch.setattr(numba.config, "CPU_FEATURES", None)
+    monkeypatch.setattr(numba.config, "CPU_NAME", "generic")  # a portable cache's target
+    assert build._compiles_for_avx512() is False
+
+
+def test_a_phased_step_takes_larger_blocks_where_its_tables_fill_them(monkeypatch):
     many = _plan(sa.dampers.Hydraulic(), sa.control.SignSwitching(),
                  sa.roads.Chirp(amplitude=np.linspace(0.01, 0.05, 200)))
+    monkeypatch.setattr(build, "GATHERS_CELLS", False)  # the stage forces in loops: no wait
+    assert fast.form_block(many, 0) == build.BLOCK
+    monkeypatch.setattr(build, "GATHERS_CELLS", True)
     assert fast.form_block(many, 0) == 64  # 256 lanes, against 208 in blocks of 16
     # 70 cases: 128 lanes in blocks of 64, 96 in blocks of 32, against 80 in blocks of 16
     assert fast.form_block(_plan(sa.dampers.Hydraulic(), sa.control.SignSwitching(),

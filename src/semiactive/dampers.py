@@ -89,8 +89,9 @@ class Damper:
     """Whether ``force_law`` compiles to vector code across cases (arithmetic only): the
     Runge-Kutta kernel then runs each step in one lane loop; False (the hydraulic table's
     lookup, whose gathers LLVM leaves scalar) gives the stages lane loops of their own, with
-    the lanes' table cells gathered between them (``cell_width``) or, without cells, the
-    force in a lane loop of its own."""
+    the lanes' table cells gathered between them (``cell_width``, on a machine whose kernels
+    gather them: ``engine.build.GATHERS_CELLS``) or, without cells, the force in a lane loop
+    of its own."""
     range_fields: ClassVar[tuple[str, ...]] = ()
     """The fields that set ``coefficient_range`` most directly (named when the firmest
     coefficient makes the step too large)."""

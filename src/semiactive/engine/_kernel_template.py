@@ -30,8 +30,9 @@ made inside the lane loops. Per step:
   With a force law that vectorises (``Damper.force_vectorises``) the whole step is one lane
   loop, its stage states in registers; otherwise the stages' lane loops keep their states in
   the workspace, in two groups of lanes, and between them the lanes' table cells are gathered
-  (``Damper.cell_width``: the loops compute the cells' places and blend them in vector code)
-  or, for a force that reads no cells, the forces computed in a lane loop of their own. A
+  (``Damper.cell_width``: the loops compute the cells' places and blend them in vector code;
+  where ``build.GATHERS_CELLS``) or, for a force that reads no cells or a machine whose
+  kernels do not gather them, the forces computed in a lane loop of their own. A
   damper's actuator terms (``Damper.terms_law``) are computed once per actuator state of a
   step, in vector code.
 

@@ -27,6 +27,7 @@ import tempfile
 import uuid
 
 import filelock
+import llvmlite.binding as llvm
 import numba
 import numpy as np
 from numba.core.caching import _CacheLocator
@@ -199,13 +200,13 @@ def _header(family, on_off, damper_class, key):
     return lines
 
 
-def _terms_lines(damper_class):
+def _terms_lines(damper_class, cells):
     """The damper's actuator terms for the quarter car's kernel: whether it has terms of its
     own (``Damper.terms_law``; the template binds them, or the actuator state as the one term)
-    and how many."""
+    and how many; and the numbers of the table cells it gathers (``cell_width``)."""
     return [f"N_TERMS = {term_count(damper_class)}",
             f"DAMPER_HAS_TERMS = {damper_class.terms_law is not None}",
-            f"CELL_WIDTH = {cell_width(damper_class)}"]
+            f"CELL_WIDTH = {cell_width(damper_class, cells)}"]
 
 
 def _defining_class(damper_class, name):
@@ -228,9 +229,33 @@ def reads_cells(damper_class) -> bool:
                for name in ("force_law", "terms_law", "force_of_terms_law", "cell_place_law"))
 
 
-def cell_width(damper_class) -> int:
-    """The numbers per table cell the kernel gathers for the damper (0: none)."""
-    return int(damper_class.cell_width) if reads_cells(damper_class) else 0
+def cell_width(damper_class, cells=True) -> int:
+    """The numbers per table cell the kernel gathers for the damper (0: none), where
+    ``cells`` (``GATHERS_CELLS`` for the machine's kernels) lets it gather them: without,
+    a damper that reads cells computes its stage forces from its terms in lane loops of their
+    own, the same bits."""
+    return int(damper_class.cell_width) if cells and reads_cells(damper_class) else 0
+
+
+def _compiles_for_avx512() -> bool:
+    """Whether numba compiles for a CPU with AVX-512F: the features ``NUMBA_CPU_FEATURES``
+    names where it is set, none for a CPU ``NUMBA_CPU_NAME`` names (a portable cache's, such
+    as ``generic``), else the host's."""
+    if numba.config.CPU_FEATURES is not None:
+        return "+avx512f" in numba.config.CPU_FEATURES.split(",")
+    if numba.config.CPU_NAME not in (None, "host"):
+        return False
+    return bool(llvm.get_host_cpu_features().get("avx512f", False))
+
+
+GATHERS_CELLS = _compiles_for_avx512()
+"""Whether the phased Runge-Kutta step gathers the table cells of a damper that reads them
+(``reads_cells``; ``cell_width``), or computes its stage forces in scalar lane loops of their
+own: the faster of the two differs by the vector width. With AVX-512 (Zen 5) the gathered
+cells in blocks of 64 ran the table's kernel 1.65x faster than the lookups' loops (twelfth
+session); with AVX2 (Zen 3) the lookups' loops ran it 1.2-1.45x faster than the gathered
+cells, in blocks of 16 or 64 (four processes, 2,000 cases; docs/speed_log.md, eighteenth
+session). The same bits either way (``tests/test_engine_blocks.py``)."""
 
 
 def term_count(damper_class) -> int:
@@ -359,10 +384,10 @@ def _tuple_lines(row, size):
 
 
 def source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block=BLOCK,
-           key="") -> str:
+           key="", cells=True) -> str:
     """Python source of the quarter car's kernel module for this combination (``family``: a
     ``law_family``; ``key`` names it in ``REGISTRY`` when a class cannot be imported by
-    name)."""
+    name; ``cells``: whether it gathers the damper's table cells, ``cell_width``)."""
     if integrator != EXACT and not damper_class.force_vectorises and block % 2:
         raise ValueError(
             f"block: {block} lanes for {damper_class.__name__}, whose Runge-Kutta step runs "
@@ -370,14 +395,14 @@ def source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block=BL
             f"{block + 1}, or None for the form's own block)")
     metric_header, accumulate, weighted, finish = _metric_lines(metrics)
     header = _common_header(family, on_off, damper_class, key, [
-        f"INTEGRATOR = {int(integrator)}", *_terms_lines(damper_class),
+        f"INTEGRATOR = {int(integrator)}", *_terms_lines(damper_class, cells),
         f"WS_LANES = {workspace_lanes(block)}", f"CACHE_LINE = {CACHE_LINE}"], block, n_p, n_q,
         metric_header)
     return _generate(_TEMPLATE, {
         "header": header, "law_tuple": _tuple_lines("R_P", n_p),
         "damper_tuple": _tuple_lines("R_Q", n_q),
         "terms_tuple": _tuple_lines("row", term_count(damper_class)),
-        "cell_tuple": _tuple_lines("R_K_CELL", cell_width(damper_class)),
+        "cell_tuple": _tuple_lines("R_K_CELL", cell_width(damper_class, cells)),
         "signals": _signal_lines(),
         "accumulate": accumulate, "accumulate_weighted": weighted, "finish": finish})
 
@@ -504,19 +529,22 @@ os.register_at_fork(after_in_child=_thread_pool.cache_clear)
 
 
 @functools.lru_cache(maxsize=None)
-def kernel(law_class, on_off, damper_class, integrator, metrics, n_p, n_q, block=BLOCK):
+def kernel(law_class, on_off, damper_class, integrator, metrics, n_p, n_q, block=BLOCK,
+           cells=True):
     """The ``BatchKernel`` of this (law class, on-off form, damper class, integrator, streamed
-    metrics (a tuple of summary keys), law and damper vector lengths, block size): the one of
-    the law's family (``law_family``), whose law vector is ``law_vector``'s."""
+    metrics (a tuple of summary keys), law and damper vector lengths, block size, whether it
+    gathers table cells): the one of the law's family (``law_family``), whose law vector is
+    ``law_vector``'s."""
     return _family_kernel(law_family(law_class, on_off), on_off, damper_class, integrator,
-                          metrics, n_p, n_q, block)
+                          metrics, n_p, n_q, block, cell_width(damper_class, cells) > 0)
 
 
 @functools.lru_cache(maxsize=None)
-def _family_kernel(family, on_off, damper_class, integrator, metrics, n_p, n_q, block):
+def _family_kernel(family, on_off, damper_class, integrator, metrics, n_p, n_q, block, cells):
     name = _module_name("kernel", family, on_off, damper_class,
-                        (integrator, metrics, n_p, n_q, block, CHUNK))
-    text = source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block, name)
+                        (integrator, metrics, n_p, n_q, block, CHUNK, cells))
+    text = source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block, name,
+                  cells)
     return BatchKernel(_load(name, text).run_block, block)
 
 

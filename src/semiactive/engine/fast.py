@@ -134,7 +134,8 @@ def prepare(plan: RunPlan, block: int | None = None, load=build.compiled, maps: 
     """(the compiled kernel, its arguments, (histories, summary, flags) outputs) of the batch:
     everything but the call itself; the summary has a column per ``streamed_metrics``.
     ``block``: the lanes of every form's blocks (no result depends on it), or None for each
-    form's own (``form_block``).
+    form's own (``form_block``). Its kernels gather the table cells of a damper that reads
+    them where ``build.GATHERS_CELLS`` (the machine's faster form; the same bits).
     ``maps`` False gives zeros for the exact maps, of their shape: the arguments' types, all a
     compilation needs (``simulate.compile_ahead``), without the matrix exponentials, whose
     own compilation would hold a cold run's first kernels back by seconds."""
@@ -160,7 +161,8 @@ def prepare(plan: RunPlan, block: int | None = None, load=build.compiled, maps: 
         lanes_per_block, lanes = (_form_lanes(plan, f) if block is None
                                   else (block, _lanes(plan, f, block)))
         kernel = build.kernel(type(plan.controller), on_off, form, plan.integrator, metrics,
-                              laws.shape[1], plan.damper_parameters.shape[1], lanes_per_block)
+                              laws.shape[1], plan.damper_parameters.shape[1], lanes_per_block,
+                              build.GATHERS_CELLS)
         kernels.append((load(kernel, arguments + lanes), lanes))
     if len(kernels) == 1:
         return kernels[0][0], arguments + kernels[0][1], outputs
@@ -170,7 +172,8 @@ def prepare(plan: RunPlan, block: int | None = None, load=build.compiled, maps: 
 def form_block(plan: RunPlan, form: int) -> int:
     """The lanes per block of the damper form ``form`` (its index in ``plan.damper_forms``):
     ``build.BLOCK``, but for a form whose Runge-Kutta step gathers table cells between its
-    lane loops (``build.reads_cells``: the hydraulic table's) the first of
+    lane loops (``build.cell_width`` with ``build.GATHERS_CELLS``: the hydraulic table's on a
+    machine with AVX-512) the first of
     ``build.PHASED_BLOCKS`` (largest first) whose blocks add at most a quarter to the lanes
     (idle ones included) of blocks of ``build.BLOCK``. That step waits between its lane loops
     for the lanes' cells; with more lanes per block the wait overlaps more work (the table's
@@ -183,7 +186,8 @@ def form_block(plan: RunPlan, form: int) -> int:
 def _form_lanes(plan: RunPlan, form: int):
     """(``form_block``, the form's ``_lanes`` in blocks of that size)."""
     lanes = _lanes(plan, form, build.BLOCK)
-    if plan.integrator != RK4 or not build.reads_cells(plan.damper_forms[form]):
+    if plan.integrator != RK4 or not build.cell_width(plan.damper_forms[form],
+                                                      build.GATHERS_CELLS):
         return build.BLOCK, lanes
     for block in build.PHASED_BLOCKS:
         larger = _lanes(plan, form, block)
