@@ -253,9 +253,9 @@ GATHERS_CELLS = _compiles_for_avx512()
 (``reads_cells``; ``cell_width``), or computes its stage forces in scalar lane loops of their
 own: the faster of the two differs by the vector width. With AVX-512 (Zen 5) the gathered
 cells in blocks of 64 ran the table's kernel 1.65x faster than the lookups' loops (twelfth
-session); with AVX2 (Zen 3) the lookups' loops ran it 1.2-1.45x faster than the gathered
-cells, in blocks of 16 or 64 (four processes, 2,000 cases; docs/speed_log.md, eighteenth
-session). The same bits either way (``tests/test_engine_blocks.py``)."""
+session); with AVX2 (Zen 3) the lookups' loops ran it 1.23-1.43x faster than the gathered
+cells with the RMS only and 1.26-1.59x with the default summary (four pairs of alternating
+processes, 2,000 cases; docs/speed_log.md, eighteenth session). The same bits either way (``tests/test_engine_blocks.py``)."""
 
 
 def term_count(damper_class) -> int:
