@@ -108,15 +108,17 @@ class _TableWithoutCells(sa.dampers.Hydraulic):
 def test_the_gathered_table_cells_give_the_bits_of_the_lookups(gathers, monkeypatch):
     # the machine's form chosen either way (build.GATHERS_CELLS), so that both run anywhere;
     # one damper table, the lanes differing by their roads: full blocks, in two groups of
-    # lanes; blocks of 6 leave groups of 3 (a cell copied a number at a time), of 12 one group
-    # of four lanes and two more, of 64 (the phased step's largest) two groups of 32 lanes.
+    # lanes where the cells are gathered (one otherwise, which takes an odd block); blocks of
+    # 6 leave groups of 3 (a cell copied a number at a time), of 12 one group of four lanes
+    # and two more, of 64 (the phased step's largest) two groups of 32 lanes.
     # Cases 0-8 have an ideal valve: a block holding one of them recomputes the sample's terms
     # every step, a block of lagged cases only takes them from the last step's end (the phased
     # step's kept terms), and the blocks of 6, 12, 16 and 64 mix the two differently
     road = sa.roads.Chirp(end_frequency=8.0, sweep_rate=5.0, amplitude=np.linspace(0.01, 0.05, N))
     fields = dict(time_constant=np.where(np.arange(N) < 9, 0.0, 0.005))
     monkeypatch.setattr(build, "GATHERS_CELLS", gathers)
-    for summary, blocks in ((None, (16, 6)), (["body_acceleration_rms"], (12, 64))):
+    odd = () if gathers else (7,)  # one group of lanes takes any block
+    for summary, blocks in ((None, (16, 6)), (["body_acceleration_rms"], (12, 64) + odd)):
         cells = _plan(sa.dampers.Hydraulic(**fields), sa.control.SignSwitching(), road, summary)
         lookups = _plan(_TableWithoutCells(**fields), sa.control.SignSwitching(), road, summary)
         assert cells.damper_forms == (sa.dampers.Hydraulic,)
@@ -131,16 +133,19 @@ def test_the_gathered_table_cells_give_the_bits_of_the_lookups(gathers, monkeypa
 
 
 def test_a_phased_step_refuses_an_odd_block_and_the_others_take_one():
-    """The phased Runge-Kutta step runs its lane loops over two equal groups of lanes: its
-    kernel is not generated for an odd block (the error names the block and an even one),
-    while the exact step's and the one-loop step's are."""
+    """The phased Runge-Kutta step that gathers cells runs its lane loops over two equal
+    groups of lanes: its kernel is not generated for an odd block (the error names the block
+    and an even one), while the exact step's, the one-loop step's and the phased step's
+    without cells (one group) are."""
     family = build.law_family(sa.control.SignSwitching, True)
-    with pytest.raises(ValueError, match=r"block: 7 lanes .* must be even \(give 8, or None"):
+    with pytest.raises(ValueError, match=r"block: 7 lanes .* must\s+be even \(give 8, or None"):
         build.source(family, True, sa.dampers.Hydraulic, RK4, ("body_acceleration_rms",), 3,
                      18, block=7)
     for damper, integrator in ((sa.dampers.TwoState, 0), (sa.dampers.NearLaminarHydraulic, RK4)):
         assert "BLOCK = 7" in build.source(family, True, damper, integrator,
                                            ("body_acceleration_rms",), 3, 2, block=7)
+    assert "BLOCK = 7" in build.source(family, True, sa.dampers.Hydraulic, RK4,
+                                       ("body_acceleration_rms",), 3, 18, block=7, cells=False)
 
 
 class _OwnTableForce(sa.dampers.Hydraulic):

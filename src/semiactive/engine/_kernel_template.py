@@ -29,7 +29,8 @@ made inside the lane loops. Per step:
   cubic Hermite interpolant of its samples (the same road model the EXACT maps assume).
   With a force law that vectorises (``Damper.force_vectorises``) the whole step is one lane
   loop, its stage states in registers; otherwise the stages' lane loops keep their states in
-  the workspace, in two groups of lanes, and between them the lanes' table cells are gathered
+  the workspace, in groups of lanes (two where it gathers cells), and between them the lanes'
+  table cells are gathered
   (``Damper.cell_width``: the loops compute the cells' places and blend them in vector code;
   where ``build.GATHERS_CELLS``) or, for a force that reads no cells or a machine whose
   kernels do not gather them, the forces computed in a lane loop of their own. A
@@ -117,7 +118,11 @@ R_END_TERMS = R_K_TERMS + 2 * N_TERMS  # the end's, which the next step's sample
 R_K_PLACE = R_K_TERMS + 3 * N_TERMS  # the stage's table cell: its place, then its numbers
 R_K_CELL = R_K_PLACE + 1
 ROWS = R_K_CELL + CELL_WIDTH
-HALF = BLOCK // 2  # the lanes of each of the phased step's two groups (BLOCK is even there)
+# the phased step's groups of lanes: two where it gathers cells, so that one group's gather
+# overlaps the other's vector code; one for the forces' lane loops, which have no wait to hide
+# (the table's kernel on Zen 3 1.04-1.09x faster with one, the same bits; docs/speed_log.md)
+GROUPS = 2 if CELL_WIDTH > 0 else 1
+GROUP_LANES = BLOCK // GROUPS  # the lanes of each group (BLOCK is even where GROUPS is 2)
 
 
 @numba.njit(inline="always")
@@ -729,24 +734,24 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
                 _rk4_lane(WS, l, table, first, unlimited, law_in_loop, delayed, kept_terms,
                           dt)
         else:  # the phased step: vector lane loops, the stages in WS, between them the
-            # lanes' cells gathered (or their forces computed); in two groups of lanes, so that
-            # one group's gather overlaps the other's vector code. Each phase is called once,
+            # lanes' cells gathered (or their forces computed); in GROUPS groups of lanes, so
+            # that one group's gather overlaps the other's vector code. Each phase is called once,
             # in a loop over the groups (and the two inner stages): numba inlines a call's
             # whole body at each call site, and the ten sites of the two groups took about
             # half of the table kernel's compilation
-            for g in range(2):
-                _phase_sample(WS, g * HALF, HALF, table, first, unlimited,
+            for g in range(GROUPS):
+                _phase_sample(WS, g * GROUP_LANES, GROUP_LANES, table, first, unlimited,
                               law_in_loop, delayed, kept_terms)
-            for g in range(2):
-                _phase_first_stage(WS, g * HALF, HALF, table, first,
+            for g in range(GROUPS):
+                _phase_first_stage(WS, g * GROUP_LANES, GROUP_LANES, table, first,
                                    delayed, dt)
             for stage in range(2):  # the second stage (to mid-step) and the third (to the end)
-                for g in range(2):
-                    _phase_inner_stage(WS, g * HALF, HALF, table,
+                for g in range(GROUPS):
+                    _phase_inner_stage(WS, g * GROUP_LANES, GROUP_LANES, table,
                                        R_K_RATES + 2 + 2 * stage, (0.5 + 0.5 * stage) * dt,
                                        R_K_TERMS + N_TERMS if stage == 0 else R_END_TERMS)
-            for g in range(2):
-                _phase_last_stage(WS, g * HALF, HALF, table, dt)
+            for g in range(GROUPS):
+                _phase_last_stage(WS, g * GROUP_LANES, GROUP_LANES, table, dt)
         if WEIGHTED:  # the comfort weighting of this sample, in a lane loop of its own
             for l in range(BLOCK):
                 _weigh(WS, l, f0, f1, f2, f3)

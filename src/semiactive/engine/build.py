@@ -255,7 +255,8 @@ own: the faster of the two differs by the vector width. With AVX-512 (Zen 5) the
 cells in blocks of 64 ran the table's kernel 1.65x faster than the lookups' loops (twelfth
 session); with AVX2 (Zen 3) the lookups' loops ran it 1.23-1.43x faster than the gathered
 cells with the RMS only and 1.26-1.59x with the default summary (four pairs of alternating
-processes, 2,000 cases; docs/speed_log.md, eighteenth session). The same bits either way (``tests/test_engine_blocks.py``)."""
+processes, 2,000 cases; docs/speed_log.md, eighteenth session). The same bits either way
+(``tests/test_engine_blocks.py``)."""
 
 
 def term_count(damper_class) -> int:
@@ -388,11 +389,11 @@ def source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block=BL
     """Python source of the quarter car's kernel module for this combination (``family``: a
     ``law_family``; ``key`` names it in ``REGISTRY`` when a class cannot be imported by
     name; ``cells``: whether it gathers the damper's table cells, ``cell_width``)."""
-    if integrator != EXACT and not damper_class.force_vectorises and block % 2:
+    if integrator != EXACT and cell_width(damper_class, cells) and block % 2:
         raise ValueError(
             f"block: {block} lanes for {damper_class.__name__}, whose Runge-Kutta step runs "
-            "in phases over two equal groups of lanes; the block must be even (give "
-            f"{block + 1}, or None for the form's own block)")
+            "in phases over two equal groups of lanes, gathering table cells; the block must "
+            f"be even (give {block + 1}, or None for the form's own block)")
     metric_header, accumulate, weighted, finish = _metric_lines(metrics)
     header = _common_header(family, on_off, damper_class, key, [
         f"INTEGRATOR = {int(integrator)}", *_terms_lines(damper_class, cells),
