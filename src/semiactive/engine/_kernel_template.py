@@ -30,10 +30,10 @@ made inside the lane loops. Per step:
   With a force law that vectorises (``Damper.force_vectorises``) the whole step is one lane
   loop, its stage states in registers; otherwise the stages' lane loops keep their states in
   the workspace, in groups of lanes (two where it gathers cells), and between them the lanes'
-  table cells are gathered
-  (``Damper.cell_width``: the loops compute the cells' places and blend them in vector code;
-  where ``build.GATHERS_CELLS``) or, for a force that reads no cells or a machine whose
-  kernels do not gather them, the forces computed in a lane loop of their own. A
+  table cells are gathered (``Damper.cell_width``: the loops compute the cells' places and
+  blend them in vector code; where ``build.GATHERS_CELLS``) or, for a force that reads no
+  cells or a machine whose kernels do not gather them, the forces computed in a lane loop of
+  their own. A
   damper's actuator terms (``Damper.terms_law``) are computed once per actuator state of a
   step, in vector code.
 
