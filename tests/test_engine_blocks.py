@@ -138,14 +138,18 @@ def test_a_phased_step_refuses_an_odd_block_and_the_others_take_one():
     and an even one), while the exact step's, the one-loop step's and the phased step's
     without cells (one group) are."""
     family = build.law_family(sa.control.SignSwitching, True)
-    with pytest.raises(ValueError, match=r"block: 7 lanes .* must be even \(give 8, or None"):
+    with pytest.raises(ValueError,
+                       match=r"block: 7 lanes .* must be a multiple of 2 \(give 8, or None"):
         build.source(family, True, sa.dampers.Hydraulic, RK4, ("body_acceleration_rms",), 3,
                      18, block=7)
+    assert "GROUPS = 2" in build.source(family, True, sa.dampers.Hydraulic, RK4,
+                                        ("body_acceleration_rms",), 3, 18, block=8)
     for damper, integrator in ((sa.dampers.TwoState, 0), (sa.dampers.NearLaminarHydraulic, RK4)):
         assert "BLOCK = 7" in build.source(family, True, damper, integrator,
                                            ("body_acceleration_rms",), 3, 2, block=7)
-    assert "BLOCK = 7" in build.source(family, True, sa.dampers.Hydraulic, RK4,
-                                       ("body_acceleration_rms",), 3, 18, block=7, cells=False)
+    source = build.source(family, True, sa.dampers.Hydraulic, RK4, ("body_acceleration_rms",), 3,
+                          18, block=7, cells=False)
+    assert "BLOCK = 7" in source and "GROUPS = 1" in source
 
 
 class _OwnTableForce(sa.dampers.Hydraulic):

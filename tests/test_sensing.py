@@ -139,3 +139,40 @@ def test_stale_neutral_moves_the_switching_and_a_calibration_at_a_stop_removes_i
     np.testing.assert_array_equal(calibrated["damping_demand"], ideal["damping_demand"])
     wrong = [np.mean(r["damping_demand"] != ideal["damping_demand"]) for r in (stale, filtered)]
     assert wrong[0] > 0.05 and wrong[1] < wrong[0]
+
+
+@pytest.mark.parametrize("sensing, sensed", [
+    (sa.control.Sensing(), False),
+    (sa.control.Sensing.production(seed=3), True),
+    (sa.control.Sensing(neutral_offset=-2e-3), True),
+    (sa.control.Sensing(neutral_estimation="at_stops"), True),
+])
+def test_only_a_law_that_reads_through_the_sensing_model_gets_its_kernel(car, sensing, sensed):
+    """The engine's kernel holds the sensing model's code exactly where the sensing is not
+    exact (``sensing.is_exact``); the exact-sensing kernel reads the model's values."""
+    from semiactive.engine import batch, fast
+
+    law = sa.control.Skyhook(sensing=sensing)
+    plan = batch.plan(car, DAMPER, law, ROAD, duration=1.0, dt=1e-3, signals=[],
+                      integrator="auto", initial_state=None, comfort_weighting="Wk")
+    kernel, _, _ = fast.prepare(plan, load=lambda kernel, arguments: kernel, maps=False)
+    assert kernel.module.SENSED is sensed
+
+
+@pytest.mark.parametrize("estimation", ["at_stops", "filtered"])
+def test_a_neutral_estimation_without_an_error_runs_in_the_reference_as_in_the_engine(
+        car, estimation):
+    """A neutral estimation changes what the law reads even with no neutral error (the
+    deflection is taken from the estimated neutral): the reference solver samples such a law
+    with its estimator, as the engine does, instead of locating its switching events as if
+    the sensing were exact (which gave 4x the engine's body acceleration RMS on the chirp)."""
+    sensing = sa.control.Sensing(neutral_estimation=estimation, neutral_time_constant=0.5)
+    assert not sensing.ideal
+    law = sa.control.SignSwitching(sensing=sensing)
+    loaded = dataclasses.replace(car, sprung_mass=450.0)
+    start = np.array([0.01, 0.0, 0.002, 0.0])  # the neutral read at the start is off zero
+    fast, ref = (sa.simulate(loaded, DAMPER, law, sa.roads.Chirp(), duration=3.0,
+                             dt=5e-4, signals=[], initial_state=start, method=method)
+                 for method in ("fast", "reference"))
+    assert fast.summary["body_acceleration_rms"][0] == pytest.approx(
+        ref.summary["body_acceleration_rms"][0], rel=1e-6)

@@ -129,8 +129,10 @@ class Sensing:
 
     @property
     def ideal(self) -> bool:
-        """True when the law reads the model's exact values (no neutral error either)."""
-        return self.mode == "ideal" and self.neutral_offset == 0.0
+        """True when the law reads the model's exact values: ideal sensors, no neutral error
+        and no neutral estimation (which, even without an error, makes the deflection the
+        law reads relative to an estimated neutral); ``is_exact`` of its vector."""
+        return is_exact(self.vector(1.0))
 
     def vector(self, period: float) -> np.ndarray:
         """The flat vector the compiled estimator reads, for a control period [s]."""
@@ -175,11 +177,12 @@ def gaussian(seed, case, sample, channel):
     return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
 
 
-@numba.njit(inline="always")
-def is_exact(sensing):
+def is_exact(sensing) -> bool:
     """True when ``sensing`` (a ``Sensing.vector``) reads the model's exact values: ideal
-    mode, no neutral error and no neutral estimation (``exact_measure`` then suffices)."""
-    return sensing[_MODE] == 0.0 and sensing[_NEUTRAL_OFFSET] == 0.0 and sensing[_NEUTRAL_MODE] == 0.0
+    mode, no neutral error and no neutral estimation (``exact_measure`` then suffices; the
+    engine then runs a kernel without the sensing model, ``engine.build.kernel``)."""
+    return bool(sensing[_MODE] == 0.0 and sensing[_NEUTRAL_OFFSET] == 0.0
+                and sensing[_NEUTRAL_MODE] == 0.0)
 
 
 @numba.njit(inline="always")

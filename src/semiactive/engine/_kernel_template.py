@@ -57,7 +57,7 @@ import numba
 import numpy as np
 
 from semiactive.control.base import on_off_demand, rate_limited
-from semiactive.control.sensing import N_ESTIMATOR, exact_measure, is_exact, measure
+from semiactive.control.sensing import N_ESTIMATOR, exact_measure, measure
 from semiactive.engine.kernel import (EXACT, FLAG_OUT_OF_RANGE, accelerations, biquad,
                                      copy_across, gather_cells, hermite, prefetch,
                                      running_max, zeros_on_lines)
@@ -79,10 +79,12 @@ DAMPER_HAS_RANGE = False
 ACTUATOR_IS_OPENING = False
 FORCE_VECTORISES = True
 IMPORTABLE = True
+SENSED = False
 INTEGRATOR = EXACT
 N_TERMS = 1
 DAMPER_HAS_TERMS = False
 CELL_WIDTH = 0
+GROUPS = 1
 WS_LANES = 24
 BLOCK = 16
 CHUNK = 32
@@ -118,11 +120,8 @@ R_END_TERMS = R_K_TERMS + 2 * N_TERMS  # the end's, which the next step's sample
 R_K_PLACE = R_K_TERMS + 3 * N_TERMS  # the stage's table cell: its place, then its numbers
 R_K_CELL = R_K_PLACE + 1
 ROWS = R_K_CELL + CELL_WIDTH
-# the phased step's groups of lanes: two where it gathers cells, so that one group's gather
-# overlaps the other's vector code; one for the forces' lane loops, which have no wait to hide
-# (the table's kernel on Zen 3 1.04-1.09x faster with one, the same bits; docs/speed_log.md)
-GROUPS = 2 if CELL_WIDTH > 0 else 1
-GROUP_LANES = BLOCK // GROUPS  # the lanes of each group (BLOCK is even where GROUPS is 2)
+GROUP_LANES = BLOCK // GROUPS  # the lanes of each of the phased step's groups of lanes
+# (``build.lane_groups``: two where it gathers cells, one otherwise)
 
 
 @numba.njit(inline="always")
@@ -596,7 +595,6 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
     n_keep = keep.shape[0]
     period_steps = timing[0]
     delay_steps = timing[1]
-    exact_sensing = is_exact(sensing)
     case = lane_case[b * BLOCK:(b + 1) * BLOCK]
     writes = lane_writes[b * BLOCK:(b + 1) * BLOCK]
     table = tables[table_of_case[case[0]]]  # the block's table, where its laws read one
@@ -695,12 +693,15 @@ def run_block(b, car, law_parameters, control, timing, sensing, damper_parameter
         if countdown == 0:
             countdown = period_steps
         countdown -= 1
-        law_in_loop = control_now and exact_sensing and n_keep == 0
+        law_in_loop = control_now and not SENSED and n_keep == 0
         if control_now and not law_in_loop:
-            for l in range(BLOCK):
-                WS[R_HELD, l] = (_exact_control(WS, l, table, unlimited) if exact_sensing else
-                                 _sensed_control(WS, l, table, sensing, estimators[l], case[l],
-                                                 k, unlimited))
+            if SENSED:  # the sensing model's kernel (``build.kernel``'s ``sensed``)
+                for l in range(BLOCK):
+                    WS[R_HELD, l] = _sensed_control(WS, l, table, sensing, estimators[l],
+                                                    case[l], k, unlimited)
+            else:
+                for l in range(BLOCK):
+                    WS[R_HELD, l] = _exact_control(WS, l, table, unlimited)
         if delay_steps > 0 and not first:  # the demand acting now: HELD delay_steps steps ago
             slot = (k + 1) % (delay_steps + 1)
             for l in range(n_lanes):  # lane loops, not slices: a slice assignment's shape

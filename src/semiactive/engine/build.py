@@ -203,10 +203,21 @@ def _header(family, on_off, damper_class, key):
 def _terms_lines(damper_class, cells):
     """The damper's actuator terms for the quarter car's kernel: whether it has terms of its
     own (``Damper.terms_law``; the template binds them, or the actuator state as the one term)
-    and how many; and the numbers of the table cells it gathers (``cell_width``)."""
+    and how many; the numbers of the table cells it gathers (``cell_width``) and the phased
+    step's groups of lanes (``lane_groups``)."""
     return [f"N_TERMS = {term_count(damper_class)}",
             f"DAMPER_HAS_TERMS = {damper_class.terms_law is not None}",
-            f"CELL_WIDTH = {cell_width(damper_class, cells)}"]
+            f"CELL_WIDTH = {cell_width(damper_class, cells)}",
+            f"GROUPS = {lane_groups(damper_class, cells)}"]
+
+
+def lane_groups(damper_class, cells=True) -> int:
+    """The groups of lanes the phased Runge-Kutta step runs each lane loop over, one after the
+    other: two where it gathers table cells (``cell_width``), so that one group's gather
+    overlaps the other's vector code; one where its stage forces run in lane loops of their
+    own, which have no wait to hide (the table's kernel on Zen 3 1.04-1.09x faster with one,
+    the same bits; docs/speed_log.md). The block is a multiple of it (``source``)."""
+    return 2 if cell_width(damper_class, cells) else 1
 
 
 def _defining_class(damper_class, name):
@@ -385,18 +396,22 @@ def _tuple_lines(row, size):
 
 
 def source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block=BLOCK,
-           key="", cells=True) -> str:
+           key="", cells=True, sensed=False) -> str:
     """Python source of the quarter car's kernel module for this combination (``family``: a
     ``law_family``; ``key`` names it in ``REGISTRY`` when a class cannot be imported by
-    name; ``cells``: whether it gathers the damper's table cells, ``cell_width``)."""
-    if integrator != EXACT and cell_width(damper_class, cells) and block % 2:
+    name; ``cells``: whether it gathers the damper's table cells, ``cell_width``;
+    ``sensed``: whether its law reads through a sensing model, ``kernel``)."""
+    groups = lane_groups(damper_class, cells)
+    if integrator != EXACT and block % groups:
         raise ValueError(
             f"block: {block} lanes for {damper_class.__name__}, whose Runge-Kutta step runs "
-            "in phases over two equal groups of lanes, gathering table cells; the block must "
-            f"be even (give {block + 1}, or None for the form's own block)")
+            f"in phases over {groups} equal groups of lanes, gathering table cells; the block "
+            f"must be a multiple of {groups} (give {block + groups - block % groups}, or None "
+            "for the form's own block)")
     metric_header, accumulate, weighted, finish = _metric_lines(metrics)
     header = _common_header(family, on_off, damper_class, key, [
-        f"INTEGRATOR = {int(integrator)}", *_terms_lines(damper_class, cells),
+        f"INTEGRATOR = {int(integrator)}", f"SENSED = {bool(sensed)}",
+        *_terms_lines(damper_class, cells),
         f"WS_LANES = {workspace_lanes(block)}", f"CACHE_LINE = {CACHE_LINE}"], block, n_p, n_q,
         metric_header)
     return _generate(_TEMPLATE, {
@@ -531,21 +546,29 @@ os.register_at_fork(after_in_child=_thread_pool.cache_clear)
 
 @functools.lru_cache(maxsize=None)
 def kernel(law_class, on_off, damper_class, integrator, metrics, n_p, n_q, block=BLOCK,
-           cells=True):
+           cells=True, sensed=False):
     """The ``BatchKernel`` of this (law class, on-off form, damper class, integrator, streamed
     metrics (a tuple of summary keys), law and damper vector lengths, block size, whether it
-    gathers table cells): the one of the law's family (``law_family``), whose law vector is
-    ``law_vector``'s."""
+    gathers table cells, whether the law reads through a sensing model): the one of the law's
+    family (``law_family``), whose law vector is ``law_vector``'s.
+
+    ``sensed`` (a controller whose sensing is not exact, ``sensing.is_exact``) gives the
+    kernel that runs the sensing model at each control sample, its estimator and its noise in
+    a scalar lane loop; without it the law reads the model's exact values, and the kernel has
+    no sensing code to compile (about 1-3 s of each kernel's compilation, and the sensing
+    model's own in each process that compiles one)."""
     return _family_kernel(law_family(law_class, on_off), on_off, damper_class, integrator,
-                          metrics, n_p, n_q, block, cell_width(damper_class, cells) > 0)
+                          metrics, n_p, n_q, block, cell_width(damper_class, cells) > 0,
+                          bool(sensed))
 
 
 @functools.lru_cache(maxsize=None)
-def _family_kernel(family, on_off, damper_class, integrator, metrics, n_p, n_q, block, cells):
+def _family_kernel(family, on_off, damper_class, integrator, metrics, n_p, n_q, block, cells,
+                   sensed):
     name = _module_name("kernel", family, on_off, damper_class,
-                        (integrator, metrics, n_p, n_q, block, CHUNK, cells))
+                        (integrator, metrics, n_p, n_q, block, CHUNK, cells, sensed))
     text = source(family, on_off, damper_class, integrator, metrics, n_p, n_q, block, name,
-                  cells)
+                  cells, sensed)
     return BatchKernel(_load(name, text).run_block, block)
 
 

@@ -10,6 +10,7 @@ from collections import OrderedDict
 import numpy as np
 
 from . import build
+from ..control.sensing import is_exact
 from ..signals import summary_keys
 from .batch import RunPlan, keep_indices, unique_rows
 from .kernel import EXACT, N_FLAGS, FLAG_OUT_OF_RANGE, RK4, pad_sections
@@ -162,7 +163,7 @@ def prepare(plan: RunPlan, block: int | None = None, load=build.compiled, maps: 
                                   else (block, _lanes(plan, f, block)))
         kernel = build.kernel(type(plan.controller), on_off, form, plan.integrator, metrics,
                               laws.shape[1], plan.damper_parameters.shape[1], lanes_per_block,
-                              build.GATHERS_CELLS)
+                              build.GATHERS_CELLS, not is_exact(plan.sensing))
         kernels.append((load(kernel, arguments + lanes), lanes))
     if len(kernels) == 1:
         return kernels[0][0], arguments + kernels[0][1], outputs

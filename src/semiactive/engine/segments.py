@@ -5,8 +5,10 @@ rate limit) on one case, with the demand acting after the controller's delay.
 ``integrate`` is the one event and segment loop of the reference and the compressible solvers:
 scipy ``solve_ivp`` from stop to stop (road breakpoints, control samples, delayed demands, the
 end), with event location on the law's switching function where the law allows it (an on-off
-law that is ``locatable``, see ``control.base``, with ideal sensing, no delay, no rate limit
-and no period); every other law is sampled on the time grid, as the kernel samples it. The actuator state is the fifth state of every per-case solver.
+law that is ``locatable``, see ``control.base``, with exact sensing (``sensing.is_exact``: no
+noise, no neutral error and no neutral estimation), no delay, no rate limit and no period);
+every other law is sampled on the time grid, as the kernel samples it. The actuator state is
+the fifth state of every per-case solver.
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ from scipy.integrate import solve_ivp
 from .._compiled import keyed_numba_cache
 from ..control.base import on_off_demand, rate_limited
 from ..control.measurements import HEAVE_VELOCITY, N_MEASUREMENTS
-from ..control.sensing import N_ESTIMATOR, measure
+from ..control.sensing import N_ESTIMATOR, exact_measure, is_exact, measure
 from ..exceptions import SimulationError
 from .batch import RunPlan
 
@@ -53,16 +55,19 @@ def _law_over_samples(law, velocity, actuator, q, table):
     return out
 
 
-def _switching_over_samples(rule, p, sensing, states, z, car, levels, case):
-    estimator = np.zeros(N_ESTIMATOR)
+def _switching_over_samples(rule, p, states, z, levels):
     out = np.empty(states.shape[1])
     for k in range(states.shape[1]):
-        for j in range(N_ESTIMATOR):
-            estimator[j] = 0.0
-        m = measure(estimator, sensing, states[0, k], states[1, k], states[2, k], states[3, k],
-                    z[k], 0.0, 0.0, car[0], car[1], car[3], levels[0], levels[1], case, 0)
-        out[k] = rule(m, p)
+        out[k] = rule(_exact_measurement(states[:, k], z[k], levels), p)
     return out
+
+
+@numba.njit(inline="always")
+def _exact_measurement(state, z, levels):
+    """The measurement tuple of exact sensing at ``state`` [m, m/s, m, m/s] on the road height
+    ``z`` [m], the accelerations left out (``switching_value``)."""
+    return exact_measure(state[0], state[1], state[2], state[3], z, 0.0, 0.0, levels[0],
+                         levels[1], state[1], 0.0, 0.0, 0.0, 0.0)
 
 
 @functools.cache
@@ -78,9 +83,8 @@ def _compiled_law_loop():
 def _compiled_switching_loop():
     """``_switching_over_samples`` compiled on first use, as ``_compiled_law_loop``."""
     with keyed_numba_cache():
-        return numba.njit(types.float64[::1](_SWITCHING_RULE, _VECTOR, _VECTOR, _MATRIX,
-                                             _VECTOR, _VECTOR, _VECTOR, types.int64),
-                          cache=True)(_switching_over_samples)
+        return numba.njit(types.float64[::1](_SWITCHING_RULE, _VECTOR, _MATRIX, _VECTOR,
+                                             _VECTOR), cache=True)(_switching_over_samples)
 
 
 def _contiguous(values):
@@ -129,7 +133,7 @@ class CaseControl:
         self.delay_steps = plan.delay_steps
         self.event_located = (self.on_off and law.locatable and controller.period is None
                               and plan.delay_steps == 0 and controller.rate_limit is None
-                              and controller.sensing.ideal)
+                              and is_exact(plan.sensing))
         self.estimator = np.zeros(N_ESTIMATOR)
         self.held = 0.0
         self.started = False
@@ -161,8 +165,9 @@ class CaseControl:
         return float(self.held)
 
     def switching_value(self, state, z):
-        """The law's switching function at ``state`` (ideal sensing; event location only)."""
-        return self.rule(self._measure(0, state, z, (0.0, 0.0), np.zeros(N_ESTIMATOR)), self.p)
+        """The law's switching function at ``state`` [m, m/s, m, m/s] on the road height ``z``
+        [m] with exact sensing (event location, which only such a law has)."""
+        return self.rule(_exact_measurement(state, z, self.levels), self.p)
 
     def switching_values(self, states, z):
         """``switching_value`` at each column of ``states`` (>= 4, n) [m, m/s, m, m/s] on the
@@ -170,10 +175,8 @@ class CaseControl:
         if not _compiled(self.rule):
             return np.array([self.switching_value(states[:, k], z[k])
                              for k in range(states.shape[1])])
-        return _compiled_switching_loop()(self.rule, _contiguous(self.p),
-                                          _contiguous(self.sensing), _contiguous(states),
-                                          _contiguous(z), _contiguous(self.car),
-                                          _contiguous(self.levels), self.case)
+        return _compiled_switching_loop()(self.rule, _contiguous(self.p), _contiguous(states),
+                                          _contiguous(z), _contiguous(self.levels))
 
     def switching_event(self, demand, road):
         """Terminal solve_ivp event where the on-off law leaves its current ``demand``; its
