@@ -62,10 +62,12 @@ def _switching_over_samples(rule, p, states, z, levels):
     return out
 
 
-@numba.njit(inline="always")
+@numba.njit(inline="always", cache=True)
 def _exact_measurement(state, z, levels):
     """The measurement tuple of exact sensing at ``state`` [m, m/s, m, m/s] on the road height
-    ``z`` [m], the accelerations left out (``switching_value``)."""
+    ``z`` [m], the accelerations left out (``switching_value``): inlined into the compiled
+    switching loop, and called from Python by the event functions of the reference solver (a
+    microsecond a call; cached, so that a process does not compile it again)."""
     return exact_measure(state[0], state[1], state[2], state[3], z, 0.0, 0.0, levels[0],
                          levels[1], state[1], 0.0, 0.0, 0.0, 0.0)
 
