@@ -5,10 +5,12 @@ frequency response."""
 import numpy as np
 import pytest
 from scipy.linalg import expm
+from scipy.optimize import brentq
 
 import semiactive as sa
 from semiactive.engine import piecewise, reference
 from semiactive.studies import frequency as freq
+from semiactive.studies.compare_hysteresis import HysteresisSettings, periodic_run
 
 CAR = sa.parameter_set("goszczak2020")
 CAR_VALUES = np.array([CAR.sprung_mass, CAR.unsprung_mass, CAR.spring_stiffness,
@@ -89,28 +91,71 @@ def test_dop853_solves_what_has_no_closed_form(damper, road):
     assert result.provenance["integrator"] == reference.SOLVER_NAME
 
 
-def test_checking_the_switching_event_at_many_times_at_once_gives_the_bits_of_one_by_one(
-        monkeypatch):
-    """The closed form checks the law's switching event at CHECKS_AT_ONCE times in one
-    compiled call (``at_samples``); without it, call by call: the same switches, the same
-    bits; and the damper force over all samples at once is the law's, call by call."""
-    damper = sa.dampers.TwoState(22.0, 2200.0)
-    at_once = _sine_run(damper, sa.control.SignSwitching(), periods=6)
-    original = sa.engine.segments.CaseControl.switching_event
+def _switching_event(law, road, demand, hysteresis=0.0):
+    """The law's switching event on ``road`` leaving ``demand``, as the reference builds it."""
+    plan = sa.engine.batch.plan(CAR, sa.dampers.TwoState(22.0, 2200.0), law, road,
+                                duration=1.0, dt=1e-3, signals=[], integrator="auto",
+                                initial_state=None, comfort_weighting=None)
+    control = sa.engine.segments.CaseControl(plan, 0)
+    control.hysteresis = hysteresis
+    return control.switching_event(demand, road)
 
-    def one_by_one(self, demand, road):
-        event = original(self, demand, road)
-        del event.at_samples
-        return event
-    monkeypatch.setattr(sa.engine.segments.CaseControl, "switching_event", one_by_one)
-    singly = _sine_run(damper, sa.control.SignSwitching(), periods=6)
-    for name in SIGNALS:
-        np.testing.assert_array_equal(at_once[name], singly[name], err_msg=name)
-    velocity = at_once["body_velocity"][0] - at_once["wheel_velocity"][0]
-    actuator = at_once["damping_coefficient"][0]  # a two-state damper's state is its c
-    q, table = damper.vector(), damper.lookup_table()
-    assert np.array_equal(at_once["damper_force"][0], np.array(
-        [type(damper).force_law(v, a, q, table) for v, a in zip(velocity, actuator)]))
+
+@pytest.mark.parametrize("demand, hysteresis", [(0.0, 0.0), (1.0, 0.0), (0.0, 1e-5),
+                                                (1.0, 1e-5)])
+def test_the_compiled_event_search_finds_the_root_brentq_finds_on_the_closed_form(
+        demand, hysteresis):
+    """``piecewise._first_switch`` (the checks and Brent's method in one compiled call)
+    against scipy's ``brentq`` on the same closed form and the Python switching event: the
+    same first bracket, the same root to the tolerance; no crossing before the end: none."""
+    road = sa.roads.Sine(0.01, 7.5, 0.3)
+    law = sa.control.SignSwitching(hysteresis=hysteresis)
+    event = _switching_event(law, road, demand, hysteresis)
+    coefficient = 2200.0 if demand else 22.0
+    solver = piecewise.SineSegments({coefficient: piecewise.Mode(CAR_VALUES, coefficient,
+                                                                 road)})
+    mode = solver.modes[coefficient]
+    rng = np.random.default_rng(int(demand) + 2)
+    located = 0
+    for start in rng.uniform([-0.01, -0.3, -0.005, -0.5], [0.01, 0.3, 0.005, 0.5], (8, 4)):
+        t0, t1 = 0.13, 0.13 + 0.1
+        sol = solver(None, (t0, t1), np.append(start, coefficient), events=[event])
+        modal = mode.modal(t0, start)
+
+        def value(t):
+            return event(t, mode.states(t0, modal, t))
+        checks = np.minimum(t0 + mode.check_step * np.arange(1, 200), t1)
+        values = np.array([event(t0, start)] + [value(t) for t in checks])
+        before, after = values[:-1], values[1:]
+        up, down = (before <= 0) & (after >= 0), (before >= 0) & (after <= 0)
+        crossing = np.flatnonzero((up if event.direction > 0 else down) & (before != after))
+        if crossing.size == 0:
+            assert sol.status == 0 and sol.t[-1] == t1 and sol.t_events[0].size == 0
+            continue
+        k = crossing[0]
+        a = t0 if k == 0 else checks[k - 1]
+        expected = brentq(value, a, checks[k], xtol=piecewise.ROOT_TOLERANCE,
+                          rtol=piecewise.ROOT_TOLERANCE)
+        assert sol.status == 1 and sol.t_events[0][0] == sol.t[-1]
+        assert sol.t[-1] == pytest.approx(expected, rel=0, abs=8 * piecewise.ROOT_TOLERANCE)
+        np.testing.assert_allclose(sol.y[:4, -1], mode.states(t0, modal, sol.t[-1]),
+                                   rtol=1e-13, atol=1e-16)
+        located += 1
+    assert located >= 4  # most starts switch within a tenth of a second
+
+
+def test_the_closed_form_sine_run_switches_from_any_start():
+    """A hysteresis-study run from a start off the switching surface: the scan's checks and
+    Brent's method read the same values of the switching function (scipy's brentq, reading the
+    closed form again at the bracket's ends, found them of one sign there and raised)."""
+    settings = HysteresisSettings()
+    damper = sa.dampers.TwoState(settings.c_min, settings.c_max)
+    run = periodic_run(CAR, damper, sa.control.SignSwitching(), 7.5, settings.amplitude,
+                       [0.002, 0.0, 0.0, 0.0], 12, 2, settings.dt, method="reference")
+    fast = periodic_run(CAR, damper, sa.control.SignSwitching(), 7.5, settings.amplitude,
+                        [0.002, 0.0, 0.0, 0.0], 12, 2, settings.dt)
+    for name, gain in run.gains.items():
+        assert gain == pytest.approx(fast.gains[name], rel=2e-2), name
 
 
 @pytest.mark.parametrize("damper", [sa.dampers.Hydraulic(), sa.dampers.Active(),

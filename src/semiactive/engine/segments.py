@@ -55,19 +55,13 @@ def _law_over_samples(law, velocity, actuator, q, table):
     return out
 
 
-def _switching_over_samples(rule, p, states, z, levels):
-    out = np.empty(states.shape[1])
-    for k in range(states.shape[1]):
-        out[k] = rule(_exact_measurement(states[:, k], z[k], levels), p)
-    return out
-
-
 @numba.njit(inline="always", cache=True)
 def _exact_measurement(state, z, levels):
     """The measurement tuple of exact sensing at ``state`` [m, m/s, m, m/s] on the road height
     ``z`` [m], the accelerations left out (``switching_value``): inlined into the compiled
     switching loop, and called from Python by the event functions of the reference solver (a
-    microsecond a call; cached, so that a process does not compile it again)."""
+    microsecond a call; cached, so that a process does not compile it again) and inlined
+    into the closed form's compiled event search (``piecewise._first_switch``)."""
     return exact_measure(state[0], state[1], state[2], state[3], z, 0.0, 0.0, levels[0],
                          levels[1], state[1], 0.0, 0.0, 0.0, 0.0)
 
@@ -79,14 +73,6 @@ def _compiled_law_loop():
     with keyed_numba_cache():
         return numba.njit(types.float64[::1](_DAMPER_LAW, _VECTOR, _VECTOR, _VECTOR, _MATRIX),
                           cache=True)(_law_over_samples)
-
-
-@functools.cache
-def _compiled_switching_loop():
-    """``_switching_over_samples`` compiled on first use, as ``_compiled_law_loop``."""
-    with keyed_numba_cache():
-        return numba.njit(types.float64[::1](_SWITCHING_RULE, _VECTOR, _MATRIX, _VECTOR,
-                                             _VECTOR), cache=True)(_switching_over_samples)
 
 
 def _contiguous(values):
@@ -171,30 +157,20 @@ class CaseControl:
         [m] with exact sensing (event location, which only such a law has)."""
         return self.rule(_exact_measurement(state, z, self.levels), self.p)
 
-    def switching_values(self, states, z):
-        """``switching_value`` at each column of ``states`` (>= 4, n) [m, m/s, m, m/s] on the
-        road heights ``z`` (n,) [m], in one compiled loop."""
-        if not _compiled(self.rule):
-            return np.array([self.switching_value(states[:, k], z[k])
-                             for k in range(states.shape[1])])
-        return _compiled_switching_loop()(self.rule, _contiguous(self.p), _contiguous(states),
-                                          _contiguous(z), _contiguous(self.levels))
-
     def switching_event(self, demand, road):
         """Terminal solve_ivp event where the on-off law leaves its current ``demand``; its
-        ``at_samples(times, states)`` gives its values at many times at once (the closed-form
-        segments check it so, ``piecewise``, up to 64 times a call)."""
+        ``switching`` (the law's switching function, its parameters, the damper's levels and
+        the threshold it crosses) is what the closed form's compiled search reads
+        (``piecewise``)."""
         direction = 1.0 if demand > 0.5 else -1.0
         offset = max(self.hysteresis, SWITCH_OFFSET)
 
         def switch(t, s, *args):
             return self.switching_value(s, float(road.displacement(t))) - direction * offset
-
-        def at_samples(times, states):
-            return self.switching_values(states, road.displacement(times)) - direction * offset
         switch.terminal = True
         switch.direction = direction
-        switch.at_samples = at_samples
+        switch.switching = (self.rule, _contiguous(self.p), _contiguous(self.levels),
+                            direction * offset)
         return switch
 
 
