@@ -6,11 +6,13 @@ import json
 import shutil
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
 
 import semiactive as sa
+from semiactive import _workers
 from semiactive.exceptions import ParameterError
 from semiactive.studies import compare
 from semiactive.studies import compare_hysteresis as hy
@@ -349,6 +351,28 @@ def test_the_reference_runs_give_the_same_results_in_one_process_or_several():
         other = pooled.probes[0].reference[branch]
         assert other.gains == solution.gains and other.method == "reference"
         np.testing.assert_array_equal(other.end_state, solution.end_state)
+
+
+def test_the_study_in_a_worker_process_gives_the_bits_of_this_one():
+    """``compare.run_study`` hands the hysteresis study to a worker of the pool, where its
+    reference runs run one after the other: the same results as here, bit for bit."""
+    settings = hy.HysteresisSettings(
+        frequency_low=7.3, frequency_high=7.7, frequency_step=0.1, dt=5e-4, first_periods=300,
+        settle_periods=100, measure_periods=5, probe_frequencies=(7.5,), random_starts=0,
+        probe_periods=100, reference_periods=12)
+    here = hy.run_hysteresis(settings)
+    job = _workers.Job(hy.run_hysteresis, (settings,))
+    deadline = time.monotonic() + 120.0
+    while not (job.future.running() or job.future.done()):  # an idle worker takes it
+        assert time.monotonic() < deadline
+        time.sleep(0.01)
+    there = job.result()
+    for sweep in ("up", "down"):
+        for output, gains in getattr(here, sweep).all_gains().items():
+            np.testing.assert_array_equal(getattr(there, sweep).all_gains()[output], gains)
+    assert there.symmetric_end == here.symmetric_end and there.offset_end == here.offset_end
+    for branch, solution in here.probes[0].reference.items():
+        assert there.probes[0].reference[branch].gains == solution.gains
 
 
 # --- the command line -----------------------------------------------------------------------------

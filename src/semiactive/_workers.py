@@ -32,16 +32,31 @@ warnings.filterwarnings("ignore", message="A worker was restarted while some job
                         category=UserWarning)
 
 
+_IN_WORKER = False
+"""True in a worker process of the pool (``_mark_worker``): it never starts a pool of its own,
+so work that would go to workers runs in it."""
+
+
+def _mark_worker() -> None:
+    """The pool's initializer: mark this process as one of its workers."""
+    global _IN_WORKER
+    _IN_WORKER = True
+
+
 def pool(processes: int | None = None):
     """The reusable pool of ``processes`` worker processes (None: ``cores()``), started on
     first use."""
-    return loky.get_reusable_executor(max_workers=processes or cores())
+    return loky.get_reusable_executor(max_workers=processes or cores(),
+                                      initializer=_mark_worker)
 
 
 def _submit(processes, function, args):
     """The future of ``function(*args)`` in the pool of ``processes`` workers (None:
-    ``cores()``), or None where no pool starts (a daemonic process, such as some cluster
-    workers, may not start processes): the caller then runs it itself."""
+    ``cores()``), or None where no pool starts (in one of the pool's own workers, or in a
+    daemonic process, such as some cluster workers, which may not start processes): the
+    caller then runs it itself."""
+    if _IN_WORKER:
+        return None
     try:
         return pool(processes).submit(function, *args)
     except Exception:
@@ -67,19 +82,36 @@ def _import_engine() -> None:
     importlib.import_module("semiactive.engine.build")
 
 
+class Job:
+    """``function(*args)`` handed to the pool of ``processes`` workers (None: ``cores()``) when
+    made; ``take_back`` runs it in this process instead while no worker has started it (or
+    where no pool starts), and ``result`` gives its value from wherever it ran."""
+
+    def __init__(self, function, args=(), processes: int | None = None):
+        self.function, self.args = function, tuple(args)
+        self.future = _submit(processes, function, self.args)
+        self.done, self.value = False, None
+
+    def take_back(self) -> None:
+        """Run the job here if no worker has started it (a pool busy with other work leaves it
+        queued)."""
+        if not self.done and (self.future is None or self.future.cancel()):
+            self.done, self.value = True, self.function(*self.args)
+
+    def result(self):
+        """The job's value: computed here if no worker had started it, else the worker's."""
+        self.take_back()
+        if not self.done:
+            self.done, self.value = True, self.future.result()
+        return self.value
+
+
 def run_all(jobs: list, processes: int | None = None) -> list:
     """The results of ``jobs`` (function, positional arguments), in order, from the pool of
     ``processes`` workers (None: ``cores()``), this process taking its share: while it would
     wait it runs, from the last job back, each job no worker has started yet (a pool busy
     compiling a cold run's kernels leaves them queued). Where no pool starts, all run here."""
-    futures = [_submit(processes, function, args) for function, args in jobs]
-    results = [None] * len(jobs)
-    for i in reversed(range(len(jobs))):
-        future = futures[i]
-        if future is None or future.cancel():  # not started by a worker: run it here
-            function, args = jobs[i]
-            results[i] = function(*args)
-    for i, future in enumerate(futures):
-        if future is not None and not future.cancelled():
-            results[i] = future.result()
-    return results
+    handed = [Job(function, args, processes) for function, args in jobs]
+    for job in reversed(handed):
+        job.take_back()
+    return [job.result() for job in handed]

@@ -67,6 +67,12 @@ def input_matrix(car_values):
 
 
 @numba.njit(cache=True)
+def _real_part(amplitude, omega, time):
+    """Re(amplitude e^{i w t}) of a complex ``amplitude`` at ``time`` [s]; omega [rad/s]."""
+    return amplitude.real * math.cos(omega * time) - amplitude.imag * math.sin(omega * time)
+
+
+@numba.njit(cache=True)
 def _state_into(state, time, t0, modal, eigenvalues, vectors, steady, omega):
     """Write s(t) (4,) of the segment from ``t0`` at ``time`` [s] into ``state``:
     sum_j V[:, j] modal_j exp(L_j (t - t0)) + Re(P e^{i w t}) [m, m/s, m, m/s] (modal,
@@ -85,9 +91,8 @@ def _state_into(state, time, t0, modal, eigenvalues, vectors, steady, omega):
         for r in range(4):
             v = vectors[r, j]
             state[r] += v.real * dr - v.imag * di
-    cos, sin = math.cos(omega * time), math.sin(omega * time)
     for r in range(4):
-        state[r] += steady[r].real * cos - steady[r].imag * sin
+        state[r] += _real_part(steady[r], omega, time)
 
 
 @numba.njit(cache=True)
@@ -100,12 +105,6 @@ def _states_at(times, t0, modal, eigenvalues, vectors, steady, omega):
         for r in range(4):
             out[r, k] = state[r]
     return out
-
-
-@numba.njit(cache=True)
-def _real_part(amplitude, omega, time):
-    """Re(amplitude e^{i w t}) of a complex ``amplitude`` at ``time`` [s]; omega [rad/s]."""
-    return amplitude.real * math.cos(omega * time) - amplitude.imag * math.sin(omega * time)
 
 
 @numba.njit(cache=True)
@@ -241,8 +240,12 @@ class Mode:
         self.check_step = 2.0 * np.pi / (fastest * CHECKS_PER_PERIOD)
 
     def steady_state(self, time):
-        """p(t) at ``time`` (one [s], or (n,)): (4,) or (4, n) [m, m/s]."""
-        return np.real(np.multiply.outer(self.steady, np.exp(1j * self.omega * time)))
+        """p(t) = Re(P e^{i w t}) at ``time`` (one [s], or (n,)): (4,) or (4, n) [m, m/s]
+        (``_real_part``, as the closed form takes it)."""
+        times = np.atleast_1d(np.asarray(time, dtype=float))
+        out = np.array([[_real_part(amplitude, self.omega, t) for t in times]
+                        for amplitude in self.steady])
+        return out[:, 0] if np.ndim(time) == 0 else out
 
     def modal(self, t0, state):
         """Modal coordinates V^-1 (s(t0) - p(t0)) of the segment starting at ``t0`` [s] in

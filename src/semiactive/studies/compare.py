@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import control, dampers, iso8608, roads
+from .. import _workers, control, dampers, iso8608, roads
 from .._validation import check_choice
 from ..exceptions import ParameterError
 from ..parameter_sets import load, parameter_sets
@@ -633,16 +633,18 @@ class CompareStudy:
 
 
 def run_study(settings: CompareSettings | None = None) -> CompareStudy:
-    """Run the hysteresis study, the table and the gains of every car (the hysteresis study
-    first: it needs only the seed's kernel, so on a cold cache it runs while the kernels of
-    the other laws compile; no result depends on the order)."""
+    """Run the hysteresis study, the table and the gains of every car. The hysteresis study
+    is handed to the package's worker processes (``_workers.Job``; there its reference runs
+    run one after the other) while this process runs the table and the gains; where no
+    worker has started it by then (a cold cache's workers still compiling kernels), this
+    process runs it, its reference runs in parallel. No result depends on where it runs."""
     settings = settings or CompareSettings()
     start = time.perf_counter()
-    hysteresis = run_hysteresis(settings.hysteresis)
+    hysteresis = _workers.Job(run_hysteresis, (settings.hysteresis,))
     table = run_comparison(settings)
     gains = {setup.name: run_gains(setup, settings, table.laws[setup.name])
              for setup in table.setups}
-    return CompareStudy(table, gains, hysteresis, time.perf_counter() - start)
+    return CompareStudy(table, gains, hysteresis.result(), time.perf_counter() - start)
 
 
 # --- half and full cars -------------------------------------------------------------------------

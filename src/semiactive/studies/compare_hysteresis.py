@@ -99,7 +99,8 @@ class HysteresisSettings:
     offset_tolerance : float - |mean suspension deflection| / amplitude above which a solution
         is offset from the neutral position [-]
     workers : int or None - processes running the reference runs; None: one per core the
-        process may use (no result depends on it) [-]
+        process may use (no result depends on it; in a worker process of the package's pool,
+        where ``compare.run_study`` hands the study, they run in that process) [-]
     """
 
     car: str = "goszczak2020"
