@@ -36,6 +36,7 @@ if sys.argv[1:] == ["ahead"]:  # both kernels compiled at once by two workers, n
     compile_ahead(car, sa.dampers.Hydraulic(critical_flow_number=1e6),
                   sa.control.SignSwitching(), road, dt=1e-3, signals=[])
     assert len(semiactive.engine.build._AHEAD) == 2
+    assert semiactive.engine.build.compiling()  # a fresh cache: both under way
 seed = sa.simulate(car, sa.dampers.TwoState(22.0, 2200.0), sa.control.SignSwitching(), road,
                    dt=1e-3, signals=["wheel_acceleration"])
 hydraulic = sa.simulate(car, sa.dampers.Hydraulic(critical_flow_number=1e6),
@@ -51,6 +52,7 @@ print(json.dumps({
     "wheel_summary": float(seed.summary["wheel_acceleration_rms"][0])
     if "wheel_acceleration_rms" in seed.summary else None,
     "ahead_left": len(semiactive.engine.build._AHEAD),
+    "compiling": semiactive.engine.build.compiling(),  # nothing left under way
     "submitted": len(submitted),
     "compiled_here": sum(sum(module.run_block.stats.cache_misses.values())
                          for name, module in list(sys.modules.items())

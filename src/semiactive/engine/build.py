@@ -672,6 +672,12 @@ def compile_ahead(kernel, arguments):
     return kernel
 
 
+def compiling() -> bool:
+    """Whether a compilation that ``compile_ahead`` started is still under way (the worker
+    processes busy with a cold cache's kernels)."""
+    return any(not future.done() for future in _AHEAD.values())
+
+
 def _worker_compiles(kernel) -> bool:
     """Whether a worker process is to compile ``kernel``: allowed, importable by name there,
     and not in the cache (numba's index of its cache files, in the directory numba keeps them

@@ -34,6 +34,7 @@ import numpy as np
 
 from .. import _workers, control, dampers, iso8608, roads
 from .._validation import check_choice
+from ..engine import build
 from ..exceptions import ParameterError
 from ..parameter_sets import load, parameter_sets
 from ..simulate import compile_ahead as start_compiling
@@ -633,14 +634,19 @@ class CompareStudy:
 
 
 def run_study(settings: CompareSettings | None = None) -> CompareStudy:
-    """Run the hysteresis study, the table and the gains of every car. The hysteresis study
-    is handed to the package's worker processes (``_workers.Job``; there its reference runs
-    run one after the other) while this process runs the table and the gains; where no
-    worker has started it by then (a cold cache's workers still compiling kernels), this
-    process runs it, its reference runs in parallel. No result depends on where it runs."""
+    """Run the hysteresis study, the table and the gains of every car. With the kernels
+    compiled, the hysteresis study is handed to the package's worker processes
+    (``_workers.Job``; there its reference runs run one after the other) while this process
+    runs the table and the gains, and runs here if no worker has started it by then. While
+    the workers still compile kernels that ``compile_ahead`` asked for (a cold cache), this
+    process takes it back and runs it first, its reference runs in parallel: it needs only
+    the seed's kernel, compiled first, and the workers are busy. No result depends on where
+    it runs."""
     settings = settings or CompareSettings()
     start = time.perf_counter()
     hysteresis = _workers.Job(run_hysteresis, (settings.hysteresis,))
+    if build.compiling():
+        hysteresis.take_back()
     table = run_comparison(settings)
     gains = {setup.name: run_gains(setup, settings, table.laws[setup.name])
              for setup in table.setups}
