@@ -58,10 +58,10 @@ def _law_over_samples(law, velocity, actuator, q, table):
 @numba.njit(inline="always", cache=True)
 def _exact_measurement(state, z, levels):
     """The measurement tuple of exact sensing at ``state`` [m, m/s, m, m/s] on the road height
-    ``z`` [m], the accelerations left out (``switching_value``): inlined into the compiled
-    switching loop, and called from Python by the event functions of the reference solver (a
-    microsecond a call; cached, so that a process does not compile it again) and inlined
-    into the closed form's compiled event search (``piecewise._first_switch``)."""
+    ``z`` [m], the accelerations left out (``switching_value``): inlined into the closed
+    form's compiled event search (``piecewise._first_switch``), and called from Python by the
+    event functions of the reference solver (a microsecond a call; cached, so that a process
+    does not compile it again)."""
     return exact_measure(state[0], state[1], state[2], state[3], z, 0.0, 0.0, levels[0],
                          levels[1], state[1], 0.0, 0.0, 0.0, 0.0)
 
