@@ -108,15 +108,19 @@ def _states_at(times, t0, modal, eigenvalues, vectors, steady, omega):
 
 
 @numba.njit(cache=True)
+def _switching_of(rule, p, levels, threshold, state, time, road, omega):
+    """The law's switching function less ``threshold`` in ``state`` (4,) [m, m/s, m, m/s] at
+    ``time`` [s]: ``rule`` of its exact measurements (``segments._exact_measurement``) on the
+    road height Re(road e^{i w t}) [m] (road: the sine's complex amplitude)."""
+    return rule(_exact_measurement(state, _real_part(road, omega, time), levels), p) - threshold
+
+
+@numba.njit(cache=True)
 def _switching_at(rule, p, levels, threshold, state, time, t0, modal, eigenvalues, vectors,
                   steady, road, omega):
-    """The law's switching function less ``threshold`` at ``time`` [s] on the closed form:
-    ``rule`` of the exact measurements (``segments._exact_measurement``) of the state there
-    (written into ``state`` (4,)), on the road height Re(road e^{i w t}) [m] (road: the
-    sine's complex amplitude)."""
+    """``_switching_of`` the closed form's state at ``time`` [s] (written into ``state``)."""
     _state_into(state, time, t0, modal, eigenvalues, vectors, steady, omega)
-    height = _real_part(road, omega, time)
-    return rule(_exact_measurement(state, height, levels), p) - threshold
+    return _switching_of(rule, p, levels, threshold, state, time, road, omega)
 
 
 @numba.njit(cache=True)
@@ -188,7 +192,7 @@ def _first_switch(rule, p, levels, threshold, rising, start, t0, t1, step, modal
     args = (t0, modal, eigenvalues, vectors, steady, road, omega)
     state = np.empty(4)
     a = t0
-    fa = rule(_exact_measurement(start, _real_part(road, omega, t0), levels), p) - threshold
+    fa = _switching_of(rule, p, levels, threshold, start, t0, road, omega)
     k = 0
     while a < t1:
         k += 1
